@@ -1,0 +1,1 @@
+"""Metrics, effect definitions, studies, runner, results, figures and the command line."""
