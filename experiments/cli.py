@@ -45,7 +45,7 @@ _register_commands()
 
 def main(argv: list[str] | None = None) -> int:
     try:
-        app(args=argv, standalone_mode=False, prog_name="waterbench")
+        status = app(args=argv, standalone_mode=False, prog_name="waterbench")
     except UserError as error:
         print(f"waterbench: error: {error}", file=sys.stderr)
         return 2
@@ -60,7 +60,7 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("waterbench: interrupted; finished work is kept", file=sys.stderr)
         return 130
-    return 0
+    return status if type(status) is int else 0  # a command's typer.Exit(code)
 
 
 if __name__ == "__main__":

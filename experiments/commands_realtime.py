@@ -1,0 +1,89 @@
+"""`waterbench render realtime` and `waterbench bench realtime` (the GLSL pipeline).
+
+Examples::
+
+    waterbench render realtime --scene pool --out out/pool --size 256x256 \\
+        --variant fresnel=schlick --variant shadows=pcf --geometry grid
+    waterbench bench realtime --sizes 256,512 --levels 4,8 --repeats 3
+"""
+
+from __future__ import annotations
+
+import typer
+
+from scene.errors import UserError
+
+
+class OptionError(UserError):
+    """A command-line option with a malformed value."""
+
+
+def parse_size(text: str | None) -> tuple[int, int] | None:
+    if text is None:
+        return None
+    parts = text.lower().split("x")
+    if len(parts) != 2 or not all(p.isdigit() and int(p) > 0 for p in parts):
+        raise OptionError(f"--size must look like 512x512, got {text!r}")
+    return int(parts[0]), int(parts[1])
+
+
+def parse_variants(items: list[str]) -> dict[str, str]:
+    result = {}
+    for item in items:
+        effect, sep, name = item.partition("=")
+        if not sep or not effect or not name:
+            raise OptionError(f"--variant must look like EFFECT=NAME, got {item!r}")
+        result[effect.strip()] = name.strip()
+    return result
+
+
+def parse_ints(text: str, option: str) -> tuple[int, ...]:
+    try:
+        values = tuple(int(v) for v in text.split(",") if v.strip())
+    except ValueError:
+        raise OptionError(f"{option} must be integers separated by commas, got {text!r}") from None
+    if any(v <= 0 for v in values):
+        raise OptionError(f"{option} must be positive, got {text!r}")
+    return values
+
+
+def register(render, bench, validate, study) -> None:
+    @render.command("realtime")
+    def render_realtime_command(
+        scene: str = typer.Option(..., "--scene", help="shipped scene name or TOML file"),
+        out: str = typer.Option(..., "--out", help="render directory to write"),
+        size: str = typer.Option(None, "--size", help="WxH, overrides the camera's"),
+        time: float = typer.Option(None, "--time", help="water time t (s)"),
+        variant: list[str] = typer.Option([], "--variant", help="EFFECT=NAME, repeatable"),
+        geometry: str = typer.Option("auto", "--geometry", help="auto, tessellation or grid"),
+    ) -> None:
+        """Render a scene with the real-time GLSL pipeline."""
+        from realtime import render_realtime
+        from scene.loading import load_scene, with_overrides
+
+        loaded = load_scene(scene)
+        if time is not None:
+            loaded = with_overrides(loaded, {"water.time": time}, source="--time")
+        meta = render_realtime(loaded, out, size=parse_size(size),
+                               variants=parse_variants(variant), geometry=geometry)
+        w, h = meta["size"]
+        typer.echo(f"{meta['scene']}: {w}x{h} {meta['geometry']} in {meta['total_ms']:.1f} ms "
+                   f"-> {out}")
+
+    @bench.command("realtime")
+    def bench_realtime_command(
+        scene: str = typer.Option("pool", "--scene", help="shipped scene name or TOML file"),
+        sizes: str = typer.Option("256,512,1024", "--sizes", help="grid path sizes (pixels)"),
+        levels: str = typer.Option("4,8,16", "--levels", help="tessellation levels"),
+        level_size: int = typer.Option(512, "--level-size", help="size of tessellation runs"),
+        repeats: int = typer.Option(5, "--repeats", min=1, help="timed frames per case"),
+        warmup: int = typer.Option(2, "--warmup", min=0, help="untimed frames first"),
+    ) -> None:
+        """Median frame time of the whole pipeline and of each pass."""
+        from realtime.bench import format_rows, run_bench
+        from scene.loading import load_scene
+
+        rows = run_bench(load_scene(scene), sizes=parse_ints(sizes, "--sizes"),
+                         levels=parse_ints(levels, "--levels") if levels else (),
+                         level_size=level_size, repeats=repeats, warmup=warmup)
+        typer.echo(format_rows(rows))

@@ -1,0 +1,57 @@
+"""Frame-time benchmark of the real-time pipeline: median milliseconds per pass and in total
+after warm-up frames, for the grid path at several sizes and the tessellation path at several
+levels. The GPU-side work is timed as in ``realtime.pipeline`` (GL timer queries on a GPU, CPU
+clock after ``finish()`` on software rasterisers).
+
+Example::
+
+    rows = run_bench(load_scene("pool"), sizes=(256, 512), levels=(4, 8), repeats=3)
+    print(format_rows(rows))
+"""
+
+from __future__ import annotations
+
+import statistics
+
+from realtime.context import get_context, renderer_string
+from realtime.pipeline import Pipeline
+from realtime.variants import resolve_variants
+from scene.loading import with_overrides
+
+
+def bench_case(scene, size: int, geometry: str, repeats: int, warmup: int) -> dict:
+    """Median timings (ms) of ``repeats`` frames after ``warmup`` frames at size x size."""
+    pipeline = Pipeline(get_context(), scene, (size, size), resolve_variants(None), geometry)
+    try:
+        for _ in range(warmup):
+            pipeline.render()
+        runs = [pipeline.render() for _ in range(repeats)]
+    finally:
+        pipeline.release()
+    medians = {name: statistics.median(run[name] for run in runs) for name in runs[0]}
+    return {"geometry": geometry, "size": size, "triangles": pipeline.gpu.water_triangles,
+            "timings": medians}
+
+
+def run_bench(scene, *, sizes=(256, 512, 1024), levels=(4, 8, 16), level_size=512,
+              repeats=5, warmup=2) -> list[dict]:
+    rows = [bench_case(scene, size, "grid", repeats, warmup) for size in sizes]
+    for level in levels:
+        tessellated = with_overrides(scene, {"realtime.tessellation_level": level})
+        row = bench_case(tessellated, level_size, "tessellation", repeats, warmup)
+        row["level"] = level
+        rows.append(row)
+    return rows
+
+
+def format_rows(rows: list[dict]) -> str:
+    """A plain-text table: one line per case, total first, then every pass."""
+    lines = [f"renderer: {renderer_string(get_context())}"]
+    for row in rows:
+        t = row["timings"]
+        case = (f"{row['geometry']:12s} level {row['level']:2d}" if "level" in row
+                else f"{row['geometry']:12s}         ")
+        passes = "  ".join(f"{k} {v:7.1f}" for k, v in t.items() if k != "total")
+        lines.append(f"{case} {row['size']:5d}^2 {row['triangles']:8d} water triangles  "
+                     f"total {t['total']:8.1f} ms | {passes}")
+    return "\n".join(lines)

@@ -1,0 +1,46 @@
+"""Pass 4, refraction: the scene without water from the camera, into a linear-filtered colour
+texture with its depth. The same draw writes, per pixel of the straight camera ray, the caustic
+factor, the under-water receiver mask, the sun visibility and the position and normal (the
+effect buffers that the contract defines with the water ignored)."""
+
+from __future__ import annotations
+
+from realtime.passes.base import (
+    SOLID_STAGES,
+    Frame,
+    Pass,
+    depth_target,
+    float_target,
+    lighting_inputs,
+)
+
+
+class RefractionPass(Pass):
+    name = "refraction"
+    reads = ("shadow_depth", "caustic_map")
+    writes = ("refraction_colour", "refraction_aux", "refraction_position",
+              "refraction_normal", "refraction_depth")
+
+    def setup(self, frame: Frame) -> None:
+        t = frame.textures
+        t["refraction_colour"] = float_target(frame, frame.size, linear=True)
+        for name in ("refraction_aux", "refraction_position", "refraction_normal"):
+            t[name] = float_target(frame, frame.size)
+        t["refraction_depth"] = depth_target(frame, frame.size)
+        colours = [t[n] for n in self.writes[:4]]
+        self.fbo = frame.keep(frame.ctx.framebuffer(color_attachments=colours,
+                                                    depth_attachment=t["refraction_depth"]))
+        self.sky_fbo = frame.keep(frame.ctx.framebuffer(color_attachments=[t["refraction_colour"]]))
+
+    def run(self, frame: Frame) -> None:
+        import moderngl
+
+        self.fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
+        self.sky_fbo.clear(*frame.gpu.scene.sky.radiance, 0.0)
+        self.fbo.use()
+        frame.ctx.enable(moderngl.DEPTH_TEST)
+        program = frame.program(SOLID_STAGES)
+        uniforms = lighting_inputs(program, frame)
+        uniforms.update({"view_proj": frame.matrices["camera_view_proj"],
+                         "eye": frame.matrices["eye"]})
+        frame.gpu.draw_solids(program, uniforms)

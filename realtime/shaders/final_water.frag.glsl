@@ -1,0 +1,57 @@
+#version 450 core
+// Final pass, step 2: the water surface, shaded with the du/dv-perturbed reflection and
+// refraction textures, the Fresnel weight and the murk from the two depth buffers.
+#include "lib/waves.glsl"
+#include "lib/optics.glsl"
+uniform float water_ior;
+#include <variant:reflection>
+#include <variant:refraction>
+#include <variant:fresnel>
+#include <variant:absorption>
+#include <variant:composite>
+uniform sampler2D reflection_colour;
+uniform sampler2D refraction_colour;
+uniform sampler2D refraction_depth;
+uniform sampler2D water_depth;
+uniform vec2 viewport;
+uniform vec3 eye;
+uniform vec3 eye_forward;
+uniform float near_plane;
+uniform float far_plane;
+in vec3 v_position;
+layout(location = 0) out vec4 out_final;
+layout(location = 1) out vec4 out_reflection;
+layout(location = 2) out vec4 out_refraction;
+layout(location = 3) out vec4 out_absorption;
+layout(location = 4) out vec4 out_position;
+layout(location = 5) out vec4 out_normal;
+
+float eye_depth(float d) {
+    float z = d * 2.0 - 1.0;
+    return 2.0 * near_plane * far_plane / (far_plane + near_plane - z * (far_plane - near_plane));
+}
+
+void main() {
+    vec3 p = v_position;
+    vec2 g = wave_gradient(p.xz);
+    vec3 n = normalize(vec3(-g.x, 1.0, -g.y));
+    vec2 screen_uv = gl_FragCoord.xy / viewport;
+    ivec2 t = ivec2(gl_FragCoord.xy);
+    float z_water = eye_depth(texelFetch(water_depth, t, 0).r);
+    float z_behind = eye_depth(texelFetch(refraction_depth, t, 0).r);
+    float depth_difference = max(z_behind - z_water, 0.0);
+    vec3 view = normalize(eye - p);
+    float path_length = depth_difference / max(dot(-view, eye_forward), 1e-4);
+    vec3 reflection = texture(reflection_colour, reflection_uv(screen_uv, g)).rgb;
+    vec2 uv = refraction_uv(screen_uv, g, depth_difference, path_length, p, n, view);
+    vec3 refraction = texture(refraction_colour, uv).rgb;
+    float r = reflectance(view, n, water_ior);
+    vec3 transmittance = water_transmittance(depth_difference, path_length);
+    vec3 colour = compose_water(reflection, apply_murk(refraction, transmittance), r);
+    out_final = vec4(colour, 1.0);
+    out_reflection = vec4(reflection, r);
+    out_refraction = vec4(refraction, 0.0);
+    out_absorption = vec4(transmittance, 0.0);
+    out_position = vec4(p, 1.0);
+    out_normal = vec4(n, 1.0);
+}

@@ -1,0 +1,33 @@
+#version 450 core
+// Phong-lit solids with shadows, and caustics on receivers under water.
+#include "lib/waves.glsl"
+#include "lib/optics.glsl"
+#include "lib/patterns.glsl"
+#include "lib/lighting.glsl"
+#include "lib/shadow_lookup.glsl"
+#include <variant:shadows>
+#include <variant:caustics>
+uniform vec3 eye;
+uniform vec2 pool_half;   // half extent of the pool along x and z (m)
+in vec3 v_position;
+in vec3 v_normal;
+in vec2 v_uv;
+flat in int v_material;
+layout(location = 0) out vec4 out_colour;    // radiance, 1
+layout(location = 1) out vec4 out_aux;       // caustic factor, under-water mask, sun visibility, 1
+layout(location = 2) out vec4 out_position;  // m
+layout(location = 3) out vec4 out_normal;
+
+void main() {
+    vec3 p = v_position;
+    vec3 n = normalize(v_normal);
+    float visible = sun_visibility(p);
+    bool under = p.y < water_level && abs(p.x) <= pool_half.x && abs(p.z) <= pool_half.y;
+    float caustic = under ? caustic_factor(p) : 0.0;
+    float sun_factor = visible * (under ? caustic : 1.0);
+    vec3 albedo = albedo_at(v_material, v_uv);
+    out_colour = vec4(phong(v_material, albedo, p, n, eye, sun_factor), 1.0);
+    out_aux = vec4(caustic, under ? 1.0 : 0.0, visible, 1.0);
+    out_position = vec4(p, 1.0);
+    out_normal = vec4(n, 1.0);
+}

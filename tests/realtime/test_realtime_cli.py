@@ -1,0 +1,78 @@
+"""`waterbench render realtime` and `waterbench bench realtime`: outputs, and one-line errors
+with exit status 2 for a bad scene, a bad variant, a bad size and a missing GL context."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from experiments.cli import main
+from scene.images import read_exr, read_json
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+@pytest.mark.gl
+def test_render_writes_the_directory(gl, tmp_path, capsys):
+    out = tmp_path / "render"
+    code = main(["render", "realtime", "--scene", "pool", "--out", str(out), "--size", "40x30",
+                 "--time", "2.5", "--variant", "fresnel=schlick", "--variant", "shadows=pcf",
+                 "--geometry", "tessellation"])
+    assert code == 0
+    meta = read_json(out / "meta.json")
+    assert meta["geometry"] == "tessellation" and meta["size"] == [40, 30]
+    assert meta["variants"]["fresnel"] == "schlick" and meta["variants"]["shadows"] == "pcf"
+    assert read_exr(out / "final.exr").shape == (30, 40, 3)
+    assert "pool: 40x30 tessellation" in capsys.readouterr().out
+
+
+@pytest.mark.gl
+@pytest.mark.parametrize("args, words", [
+    (["--scene", "no_such_scene"], "no such scene"),
+    (["--scene", "pool", "--variant", "fresnel=bogus"], "unknown variant"),
+    (["--scene", "pool", "--variant", "nonsense"], "EFFECT=NAME"),
+    (["--scene", "pool", "--size", "12by3"], "--size"),
+    (["--scene", "pool", "--geometry", "voxels"], "unknown geometry"),
+])
+def test_bad_input_exits_2_with_one_line(gl, tmp_path, capsys, args, words):
+    code = main(["render", "realtime", "--out", str(tmp_path / "x"), *args])
+    err = capsys.readouterr().err.strip()
+    assert code == 2
+    assert len(err.splitlines()) == 1 and words in err, err
+
+
+def test_bad_scene_file_exits_2(tmp_path, capsys):
+    bad = tmp_path / "bad.toml"
+    bad.write_text('[camera]\nposition = [0, 1, 2]\ntarget = "up"\n')
+    code = main(["render", "realtime", "--scene", str(bad), "--out", str(tmp_path / "x")])
+    err = capsys.readouterr().err.strip()
+    assert code == 2 and len(err.splitlines()) == 1 and "camera.target" in err
+
+
+def test_missing_gl_context_exits_2_with_the_fix(tmp_path):
+    env = dict(os.environ, __EGL_VENDOR_LIBRARY_FILENAMES=str(tmp_path / "none.json"),
+               EGL_PLATFORM="surfaceless")
+    result = subprocess.run(
+        [sys.executable, "-m", "experiments.cli", "render", "realtime", "--scene", "flat",
+         "--out", str(tmp_path / "x"), "--size", "16x16"],
+        capture_output=True, text=True, cwd=ROOT, env=env, timeout=120)
+    assert result.returncode == 2, result.stderr
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and "OpenGL 4.5" in lines[0] and "libegl-mesa0" in lines[0]
+    assert not (tmp_path / "x").exists()
+
+
+@pytest.mark.gl
+def test_bench_prints_medians(gl, capsys):
+    code = main(["bench", "realtime", "--sizes", "32,48", "--levels", "2", "--level-size", "32",
+                 "--repeats", "2", "--warmup", "0"])
+    out = capsys.readouterr().out
+    assert code == 0
+    lines = [line for line in out.splitlines() if "total" in line]
+    assert len(lines) == 3
+    assert "grid" in lines[0] and "32^2" in lines[0] and "tessellation level  2" in lines[2]
+    assert "final" in lines[0] and "caustic_map" in lines[0]

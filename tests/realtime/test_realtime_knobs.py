@@ -1,0 +1,159 @@
+"""Each effect buffer responds to its knob, and each variant computes what it says."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from scene import load_scene
+from scene.optics import fresnel_dielectric, fresnel_schlick
+
+pytestmark = pytest.mark.gl
+
+CALM = {f"water.waves.{i}.amplitude": 0.0 for i in range(3)}
+
+
+def water(buffers):
+    return buffers["water_mask"] > 0.5
+
+
+def test_larger_caustic_gaussian_smooths_the_caustic_factor(rendered):
+    sharp, _ = rendered("pool", 96, overrides={"realtime.caustic_sigma": 0.01})
+    wide, _ = rendered("pool", 96, overrides={"realtime.caustic_sigma": 0.08})
+    mask = (sharp["caustic_mask"] > 0.5) & (sharp["shadows"] == 1.0)
+    assert mask.sum() > 1000
+    assert np.std(wide["caustics"][mask]) < 0.7 * np.std(sharp["caustics"][mask])
+    assert np.max(sharp["caustics"][mask]) > 1.3  # focused light
+
+
+def test_still_water_gives_a_unit_caustic_factor(rendered):
+    calm, _ = rendered("pool", 96, overrides=CALM)
+    p = calm["position"]
+    floor = ((calm["caustic_mask"] > 0.5) & (calm["shadows"] == 1.0)
+             & (np.abs(calm["normal"][..., 1] - 1.0) < 1e-6))
+    assert floor.sum() > 500
+    assert abs(np.median(calm["caustics"][floor]) - 1.0) < 0.05
+    assert np.all(calm["caustics"][calm["caustic_mask"] < 0.5] == 0.0)
+    assert p.shape[-1] == 3
+
+
+def test_zero_amplitude_makes_dudv_vanish(rendered):
+    calm, _ = rendered("pool", 96, overrides=CALM)
+    still_mirror, _ = rendered("pool", 96, overrides={**CALM, "realtime.reflection_strength": 0.0,
+                                                      "realtime.refraction_strength": 0.0})
+    mask = water(calm)
+    assert np.allclose(calm["normal"][mask], (0.0, 1.0, 0.0), atol=1e-6)
+    assert np.array_equal(calm["reflection"], still_mirror["reflection"])
+    assert np.array_equal(calm["refraction"], still_mirror["refraction"])
+    wavy, _ = rendered("pool", 96)
+    wavy_unperturbed, _ = rendered("pool", 96, overrides={"realtime.reflection_strength": 0.0})
+    both = water(wavy) & water(wavy_unperturbed)
+    assert np.mean(np.abs(wavy["reflection"][both] - wavy_unperturbed["reflection"][both])) > 1e-3
+
+
+def test_murk_grows_as_murk_depth_shrinks(rendered):
+    clear, _ = rendered("pool", 96, overrides={"realtime.murk_depth": 40.0})
+    murky, _ = rendered("pool", 96, overrides={"realtime.murk_depth": 2.0})
+    mask = water(clear) & water(murky)
+    a, b = clear["absorption"][mask], murky["absorption"][mask]
+    assert np.all((0.0 <= b) & (b <= a + 1e-6)) and np.mean(a - b) > 0.1
+    assert np.array_equal(a[:, 0], a[:, 2])  # the seed's murk is grey
+
+
+def test_beer_lambert_variant_absorbs_red_most(rendered):
+    buffers, _ = rendered("pool", 96, variants={"absorption": "beer_lambert"})
+    t = buffers["absorption"][water(buffers)]
+    assert np.all(t[:, 0] <= t[:, 1]) and np.all(t[:, 1] <= t[:, 2])
+    assert np.mean(t[:, 2] - t[:, 0]) > 0.01
+
+
+@pytest.mark.parametrize("variant", ["seed", "schlick", "exact"])
+def test_fresnel_variants_compute_their_formula(rendered, variant):
+    buffers, _ = rendered("pool", 96, variants={"fresnel": variant})
+    scene = load_scene("pool")
+    mask = water(buffers)
+    p, n = buffers["position"][mask].astype(np.float64), buffers["normal"][mask]
+    view = np.asarray(scene.camera.position) - p
+    view /= np.linalg.norm(view, axis=-1, keepdims=True)
+    cos = np.sum(view * n, axis=-1)
+    want = {"seed": 1.0 - np.clip(cos, 0.0, 1.0),
+            "schlick": fresnel_schlick(cos, scene.water.ior),
+            "exact": fresnel_dielectric(cos, scene.water.ior)}[variant]
+    assert np.max(np.abs(buffers["fresnel"][mask] - want)) < 2e-3
+    if variant == "seed":
+        final = buffers["final"][mask]
+        r = buffers["fresnel"][mask][:, None]
+        assert np.all(final >= 0.0) and r.mean() > 0.2  # the dot product over-reflects
+
+
+def test_shadow_variants_and_bias(rendered):
+    seed, _ = rendered("pool", 96)
+    pcf, _ = rendered("pool", 96, variants={"shadows": "pcf"})
+    biased, _ = rendered("pool", 96, overrides={"realtime.shadow_bias": 0.5})
+    solid = seed["solid_mask"] > 0.5
+    assert set(np.unique(seed["shadows"][solid])) <= {0.0, 1.0}
+    assert 0.02 < np.mean(seed["shadows"][solid] == 0.0) < 0.5
+    fractional = (pcf["shadows"] > 0.0) & (pcf["shadows"] < 1.0)
+    assert fractional.sum() > 20
+    assert abs(pcf["shadows"][solid].mean() - seed["shadows"][solid].mean()) < 0.05
+    assert np.mean(biased["shadows"][solid] == 0.0) < 0.5 * np.mean(seed["shadows"][solid] == 0)
+
+
+def test_normal_map_variant_is_flat_with_wave_normals(rendered):
+    buffers, _ = rendered("pool", 96, variants={"geometry": "normal_map"})
+    mask = water(buffers)
+    assert np.max(np.abs(buffers["position"][mask, 1] - 0.0)) < 1e-6
+    assert np.mean(buffers["normal"][mask, 1] < 0.9999) > 0.5
+
+
+def test_snell_refraction_variant_bends_the_lookup(rendered):
+    calm_seed, _ = rendered("pool", 96, overrides=CALM)
+    calm_snell, _ = rendered("pool", 96, overrides=CALM, variants={"refraction": "snell"})
+    mask = water(calm_seed) & water(calm_snell)
+    difference = np.abs(calm_snell["refraction"][mask] - calm_seed["refraction"][mask])
+    # Still water: the seed has no offset at all, Snell's law still bends every ray.
+    assert np.mean(difference) > 0.01
+    assert np.array_equal(calm_seed["fresnel"], calm_snell["fresnel"])
+
+
+def test_caustic_gain_scales_the_factor_and_refraction_strength_the_offset(rendered):
+    base, _ = rendered("pool", 96)
+    doubled, _ = rendered("pool", 96, overrides={"realtime.caustic_gain": 2.0})
+    mask = base["caustic_mask"] > 0.5
+    assert np.allclose(doubled["caustics"][mask], 2.0 * base["caustics"][mask], rtol=1e-5,
+                       atol=1e-6)
+    straight, _ = rendered("pool", 96, overrides={"realtime.refraction_strength": 0.0})
+    both = water(base) & water(straight)
+    assert np.mean(np.abs(base["refraction"][both] - straight["refraction"][both])) > 1e-3
+    assert np.array_equal(base["reflection"], straight["reflection"])
+
+
+def test_murk_and_beer_lambert_use_the_true_depth_below_the_surface(rendered):
+    # Still water over the pool floor: the straight view ray below the surface has a known
+    # length, and the two depth buffers must give it (and its component along the view axis).
+    scene = load_scene("pool")
+    seed, _ = rendered("pool", 96, overrides=CALM)
+    beer, _ = rendered("pool", 96, overrides=CALM, variants={"absorption": "beer_lambert"})
+    eye = np.asarray(scene.camera.position)
+    forward = np.asarray(scene.camera.target) - eye
+    forward /= np.linalg.norm(forward)
+    p = seed["position"].astype(np.float64)
+    ray = p - eye
+    ray /= np.linalg.norm(ray, axis=-1, keepdims=True)
+    floor = scene.pool.floor
+    hit = p + ray * ((floor - p[..., 1]) / ray[..., 1])[..., None]
+    ball, pole = scene.objects[0], scene.objects[1]
+    clear = np.all(np.abs(hit[..., [0, 2]]) < 3.9, axis=-1)
+    for f in np.linspace(0.0, 1.0, 41):  # keep rays that pass well clear of ball and pole
+        q = p + f * (hit - p)
+        clear &= np.linalg.norm(q - np.asarray(ball.center), axis=-1) > ball.radius + 0.05
+        clear &= np.hypot(q[..., 0] - pole.center[0], q[..., 2] - pole.center[2]) > 0.15
+    mask = water(seed) & clear
+    assert mask.sum() > 300
+    length = np.linalg.norm(hit - p, axis=-1)[mask]
+    want = np.exp(-np.asarray(scene.water.absorption) * length[:, None])
+    assert np.max(np.abs(beer["absorption"][mask] - want)) < 2e-3
+    rt = scene.realtime
+    depth = ((hit - p) @ forward)[mask]
+    d = np.clip(depth / rt.murk_depth, 0.0, 1.0) ** rt.murk_power
+    assert np.max(np.abs(seed["absorption"][mask, 0] - (1.0 - d))) < 2e-3
