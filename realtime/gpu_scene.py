@@ -137,6 +137,11 @@ class GpuScene:
         vertices, faces, self.material_names = solid_vertices(scene)
         self.solid_vbo = ctx.buffer(vertices.tobytes())
         self.solid_ibo = ctx.buffer(faces.tobytes())
+        # The same triangles last to first. Shading with depth test "equal" after a depth
+        # pre-pass lets every fragment at the nearest depth through and the last one drawn
+        # wins; in reverse order that is the first one in the usual order, the one a single
+        # pass with "less" keeps (so ties between coplanar surfaces resolve the same way).
+        self.solid_ibo_reversed = ctx.buffer(np.ascontiguousarray(faces[::-1]).tobytes())
         rt = scene.realtime
         if geometry == "tessellation":
             self.water_vbo = ctx.buffer(water_patch_vertices(scene.pool, rt.patches).tobytes())
@@ -156,10 +161,11 @@ class GpuScene:
     def _vao(self, program, kind: str):
         key = (id(program), kind)
         if key not in self._vaos:
-            if kind == "solid":
+            if kind in ("solid", "solid_reversed"):
                 content = [(self.solid_vbo, "3f 3f 2f 1f", "in_position", "in_normal",
                             "in_uv", "in_material")]
-                self._vaos[key] = self.ctx.vertex_array(program, content, self.solid_ibo,
+                ibo = self.solid_ibo if kind == "solid" else self.solid_ibo_reversed
+                self._vaos[key] = self.ctx.vertex_array(program, content, ibo,
                                                         skip_errors=True)
             elif kind == "grid":
                 self._vaos[key] = self.ctx.vertex_array(
@@ -177,9 +183,9 @@ class GpuScene:
         self._vao(program, "xz").transform(self.water_positions, moderngl.POINTS,
                                            vertices=self.water_vertices)
 
-    def draw_solids(self, program, uniforms: dict) -> None:
+    def draw_solids(self, program, uniforms: dict, reversed_order: bool = False) -> None:
         set_uniforms(program, {**self.uniforms, **uniforms})
-        self._vao(program, "solid").render()
+        self._vao(program, "solid_reversed" if reversed_order else "solid").render()
 
     def draw_water(self, program, uniforms: dict) -> None:
         import moderngl
@@ -203,8 +209,8 @@ class GpuScene:
     def release(self) -> None:
         for vao in self._vaos.values():
             vao.release()
-        buffers = [self.solid_vbo, self.solid_ibo, self.water_vbo, self.water_ibo,
-                   getattr(self, "water_positions", None)]
+        buffers = [self.solid_vbo, self.solid_ibo, self.solid_ibo_reversed, self.water_vbo,
+                   self.water_ibo, getattr(self, "water_positions", None)]
         for buf in buffers:
             if buf is not None:
                 buf.release()

@@ -3,6 +3,10 @@
 Passes run in this order (each declares the textures it reads and writes): water surface
 (grid path: displaced vertices) -> shadow map -> caustic map -> reflection -> refraction ->
 water depth -> final.
+The water grid's triangles are a pixel or two each, so the water is rasterised only to find the
+surface point behind each texel (caustic map) or pixel (water depth), and full-screen draws
+shade those points once each (caustic map, final); the refraction pass shades only the nearest
+solid per pixel (after a depth pre-pass).
 On a hardware GL the times come from GL timer queries; on software rasterisers (whose timer
 queries return nothing useful) from the CPU clock around ``ctx.finish()``.
 

@@ -1,9 +1,15 @@
 """Pass 2, caustic map: the water surface seen orthographically from the sun. Writes the
 refracted light direction (x, z), the height of the water point behind each texel and a
-coverage flag (0 where no water is), in one float texture."""
+coverage flag (0 where no water is), in one float texture.
+
+The displaced water is rasterised first, keeping only the surface point each texel sees; a
+full-screen draw then refracts sunlight at those points, once per texel (the grid's triangles
+cover a texel or two each, and shading them one by one wastes most of a software rasteriser's
+work)."""
 
 from __future__ import annotations
 
+from realtime.gpu_scene import set_uniforms
 from realtime.passes.base import Frame, Pass, float_target, water_stages
 
 
@@ -14,18 +20,29 @@ class CausticMapPass(Pass):
 
     def setup(self, frame: Frame) -> None:
         n = frame.gpu.scene.realtime.caustic_map_size
-        for name in self.writes:
-            frame.textures[name] = float_target(frame, (n, n))
-        depth = frame.keep(frame.ctx.depth_renderbuffer((n, n)))
-        self.fbo = frame.keep(frame.ctx.framebuffer(
-            color_attachments=[frame.textures[name] for name in self.writes],
-            depth_attachment=depth))
+        ctx = frame.ctx
+        caustic_map = frame.textures["caustic_map"] = float_target(frame, (n, n))
+        self.points = frame.keep(float_target(frame, (n, n)))
+        depth = frame.keep(ctx.depth_renderbuffer((n, n)))
+        self.points_fbo = frame.keep(ctx.framebuffer(color_attachments=[self.points],
+                                                     depth_attachment=depth))
+        self.map_fbo = frame.keep(ctx.framebuffer(color_attachments=[caustic_map]))
+        self.map_program = frame.program({"vertex_shader": "fullscreen.vert.glsl",
+                                          "fragment_shader": "caustic_map.frag.glsl"})
+        self.map_vao = frame.keep(ctx.vertex_array(self.map_program, []))
 
     def run(self, frame: Frame) -> None:
         import moderngl
 
-        self.fbo.use()
-        self.fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
-        frame.ctx.enable(moderngl.DEPTH_TEST)
-        program = frame.program(water_stages(frame, "caustic_map.frag.glsl"))
+        ctx = frame.ctx
+        self.points_fbo.use()
+        self.points_fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
+        ctx.enable(moderngl.DEPTH_TEST)
+        program = frame.program(water_stages(frame, "water_position.frag.glsl"))
         frame.gpu.draw_water(program, {"view_proj": frame.matrices["caustic_view_proj"]})
+        self.map_fbo.use()
+        ctx.disable(moderngl.DEPTH_TEST)
+        self.points.use(location=0)
+        self.map_program["sun_water_points"].value = 0
+        set_uniforms(self.map_program, frame.gpu.uniforms)
+        self.map_vao.render(moderngl.TRIANGLES, vertices=3)

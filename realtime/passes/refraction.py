@@ -1,11 +1,16 @@
 """Pass 4, refraction: the scene without water from the camera, into a linear-filtered colour
 texture with its depth. The same draw writes, per pixel of the straight camera ray, the caustic
 factor, the under-water receiver mask, the sun visibility and the position and normal (the
-effect buffers that the contract defines with the water ignored)."""
+effect buffers that the contract defines with the water ignored).
+
+A depth-only pre-pass finds the nearest solid first, so that the expensive shading (the caustic
+gather of every receiver under water) runs once per pixel, for the surface that is seen, instead
+of for every surface drawn over another."""
 
 from __future__ import annotations
 
 from realtime.passes.base import (
+    SOLID_DEPTH_STAGES,
     SOLID_STAGES,
     Frame,
     Pass,
@@ -28,19 +33,27 @@ class RefractionPass(Pass):
             t[name] = float_target(frame, frame.size)
         t["refraction_depth"] = depth_target(frame, frame.size)
         colours = [t[n] for n in self.writes[:4]]
+        self.depth_fbo = frame.keep(frame.ctx.framebuffer(depth_attachment=t["refraction_depth"]))
         self.fbo = frame.keep(frame.ctx.framebuffer(color_attachments=colours,
                                                     depth_attachment=t["refraction_depth"]))
+        self.fbo.depth_mask = False  # the pre-pass has written the depth
         self.sky_fbo = frame.keep(frame.ctx.framebuffer(color_attachments=[t["refraction_colour"]]))
 
     def run(self, frame: Frame) -> None:
         import moderngl
 
-        self.fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
+        ctx, m = frame.ctx, frame.matrices
+        self.depth_fbo.clear(depth=1.0)
+        self.fbo.clear(0.0, 0.0, 0.0, 0.0)
         self.sky_fbo.clear(*frame.gpu.scene.sky.radiance, 0.0)
+        self.depth_fbo.use()
+        ctx.enable(moderngl.DEPTH_TEST)
+        frame.gpu.draw_solids(frame.program(SOLID_DEPTH_STAGES),
+                              {"view_proj": m["camera_view_proj"]})
         self.fbo.use()
-        frame.ctx.enable(moderngl.DEPTH_TEST)
+        ctx.depth_func = "=="
         program = frame.program(SOLID_STAGES)
         uniforms = lighting_inputs(program, frame)
-        uniforms.update({"view_proj": frame.matrices["camera_view_proj"],
-                         "eye": frame.matrices["eye"]})
-        frame.gpu.draw_solids(program, uniforms)
+        uniforms.update({"view_proj": m["camera_view_proj"], "eye": m["eye"]})
+        frame.gpu.draw_solids(program, uniforms, reversed_order=True)
+        ctx.depth_func = "<"

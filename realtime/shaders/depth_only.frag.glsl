@@ -1,4 +1,4 @@
 #version 450 core
-// Depth-only passes (shadow map, water depth): the depth buffer is the output.
+// Depth-only draws (shadow map, the refraction pass's pre-pass): the depth buffer is the output.
 void main() {
 }

@@ -1,6 +1,8 @@
 #version 450 core
-// Final pass, step 2: the water surface, shaded with the du/dv-perturbed reflection and
-// refraction textures, the Fresnel weight and the murk from the two depth buffers.
+// Final pass: every pixel once. Where the water depth pass saw water, the water surface point
+// stored there is shaded with the du/dv-perturbed reflection and refraction textures, the
+// Fresnel weight and the murk from the two depth buffers; elsewhere the solids keep the
+// radiance, position and normal the refraction pass gave them.
 #include "lib/waves.glsl"
 #include "lib/optics.glsl"
 uniform float water_ior;
@@ -13,12 +15,14 @@ uniform sampler2D reflection_colour;
 uniform sampler2D refraction_colour;
 uniform sampler2D refraction_depth;
 uniform sampler2D water_depth;
+uniform sampler2D water_position;     // visible water point (m), alpha 1 where water
+uniform sampler2D refraction_position;
+uniform sampler2D refraction_normal;
 uniform vec2 viewport;
 uniform vec3 eye;
 uniform vec3 eye_forward;
 uniform float near_plane;
 uniform float far_plane;
-in vec3 v_position;
 layout(location = 0) out vec4 out_final;
 layout(location = 1) out vec4 out_reflection;
 layout(location = 2) out vec4 out_refraction;
@@ -32,13 +36,29 @@ float eye_depth(float d) {
 }
 
 void main() {
-    vec3 p = v_position;
+    ivec2 t = ivec2(gl_FragCoord.xy);
+    vec4 water = texelFetch(water_position, t, 0);
+    if (water.w < 0.5) {
+        // No water in front: the solid (or sky) seen straight through this pixel.
+        out_final = vec4(texelFetch(refraction_colour, t, 0).rgb, 0.0);
+        out_reflection = vec4(0.0);
+        out_refraction = vec4(0.0);
+        out_absorption = vec4(0.0);
+        out_position = vec4(texelFetch(refraction_position, t, 0).xyz, 0.0);
+        out_normal = vec4(texelFetch(refraction_normal, t, 0).xyz, 0.0);
+        return;
+    }
+    vec3 p = water.xyz;
     vec2 g = wave_gradient(p.xz);
     vec3 n = normalize(vec3(-g.x, 1.0, -g.y));
     vec2 screen_uv = gl_FragCoord.xy / viewport;
-    ivec2 t = ivec2(gl_FragCoord.xy);
-    float z_water = eye_depth(texelFetch(water_depth, t, 0).r);
-    float z_behind = eye_depth(texelFetch(refraction_depth, t, 0).r);
+    // The water depth buffer starts from a copy of the solids' depth, which can come back one
+    // 24-bit step farther than stored. The nearer of it and the stored depth is the report's
+    // second depth buffer: the water's depth, or the solid's where the water lies within that
+    // step behind the solid.
+    float d_behind = texelFetch(refraction_depth, t, 0).r;
+    float z_water = eye_depth(min(texelFetch(water_depth, t, 0).r, d_behind));
+    float z_behind = eye_depth(d_behind);
     float depth_difference = max(z_behind - z_water, 0.0);
     vec3 view = normalize(eye - p);
     float path_length = depth_difference / max(dot(-view, eye_forward), 1e-4);

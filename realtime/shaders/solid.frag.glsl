@@ -9,6 +9,9 @@
 #include <variant:caustics>
 uniform vec3 eye;
 uniform vec2 pool_half;   // half extent of the pool along x and z (m)
+// Only the surface nearest to the eye needs shading (the refraction pass tests against its
+// depth pre-pass), so the depth test runs before the caustic gather, not after it.
+layout(early_fragment_tests) in;
 in vec3 v_position;
 in vec3 v_normal;
 in vec2 v_uv;
