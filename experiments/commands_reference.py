@@ -1,0 +1,105 @@
+"""`waterbench render reference`, `waterbench bench reference`, `waterbench validate reference`.
+
+    waterbench render reference --scene pool --out out/ref --size 256x256 --quality preview
+    waterbench bench reference --scene pool
+    waterbench validate reference --scene flat --size 48x48 --spp 4096
+"""
+
+from __future__ import annotations
+
+import tempfile
+from pathlib import Path
+
+import typer
+
+from scene.errors import UserError
+from scene.loading import load_scene, with_overrides
+
+
+class SizeError(UserError):
+    pass
+
+
+def parse_size(text: str | None) -> tuple[int, int] | None:
+    """"WxH" -> (w, h); None stays None."""
+    if text is None:
+        return None
+    try:
+        w, h = (int(v) for v in text.lower().split("x"))
+    except ValueError:
+        raise SizeError(f"--size must look like 512x512, got {text!r}") from None
+    if not (1 <= w <= 16384 and 1 <= h <= 16384):
+        raise SizeError(f"--size must be between 1x1 and 16384x16384, got {text!r}")
+    return w, h
+
+
+def register(render: typer.Typer, bench: typer.Typer, validate: typer.Typer,
+             study: typer.Typer) -> None:
+    @render.command("reference")
+    def render_reference_cmd(
+        scene: str = typer.Option(..., "--scene", help="a shipped scene's name or a TOML file"),
+        out: Path = typer.Option(..., "--out", help="render directory to write"),
+        size: str = typer.Option(None, "--size", help="WxH, overrides camera.resolution"),
+        quality: str = typer.Option("standard", "--quality", help="preview|standard|paper"),
+        seed: int = typer.Option(0, "--seed", help="random seed"),
+    ) -> None:
+        """Render the physically based reference (Mitsuba 3) of a scene."""
+        from reference import render_reference
+
+        meta = render_reference(load_scene(scene), out, size=parse_size(size), quality=quality,
+                                seed=seed)
+        stages = ", ".join(f"{k} {v / 1000:.1f}s" for k, v in meta["timings"].items())
+        typer.echo(f"{out}: {meta['size'][0]}x{meta['size'][1]} {meta['quality']} "
+                   f"({meta['variant']}), {meta['photons']} photons, {meta['spp']} spp, "
+                   f"{meta['total_ms'] / 1000:.1f}s ({stages})")
+
+    @bench.command("reference")
+    def bench_reference_cmd(
+        scene: str = typer.Option("pool", "--scene"),
+        photons: int = typer.Option(1 << 24, "--photons", help="photon paths to time"),
+        size: str = typer.Option("128x128", "--size", help="WxH of the timed render"),
+        quality: str = typer.Option("preview", "--quality", help="quality of the timed render"),
+    ) -> None:
+        """Print light-tracer photon paths/s and the per-stage times of one render."""
+        from reference import render_reference
+        from reference.bench import photon_throughput
+
+        loaded = load_scene(scene)
+        rate = photon_throughput(loaded, photons=photons)
+        typer.echo(f"light tracer: {rate['photons']} photon paths in {rate['seconds']:.2f}s = "
+                   f"{rate['paths_per_second'] / 1e6:.2f} M paths/s "
+                   f"(water mesh {rate['water_triangles']} triangles)")
+        with tempfile.TemporaryDirectory() as tmp:
+            meta = render_reference(loaded, tmp, size=parse_size(size), quality=quality)
+        for stage, ms in meta["timings"].items():
+            typer.echo(f"  {stage:18s} {ms / 1000:8.2f} s")
+        typer.echo(f"  {'total':18s} {meta['total_ms'] / 1000:8.2f} s "
+                   f"({meta['size'][0]}x{meta['size'][1]} {quality})")
+
+    @validate.command("reference")
+    def validate_reference_cmd(
+        scene: str = typer.Option(..., "--scene"),
+        size: str = typer.Option("48x48", "--size", help="WxH (keep it small)"),
+        spp: int = typer.Option(4096, "--spp", help="samples per pixel of the plain render"),
+        quality: str = typer.Option("preview", "--quality", help="quality of the hybrid"),
+        sun_radius: float = typer.Option(None, "--sun-radius",
+                                         help="sun angular radius (deg) for both renders"),
+        out: Path = typer.Option(None, "--out", help="where to keep the renders"),
+    ) -> None:
+        """Compare the hybrid reference with Mitsuba's plain volpath and an intersectable sun."""
+        from reference.validation import validate as run_validation
+
+        loaded = load_scene(scene)
+        if sun_radius is not None:
+            loaded = with_overrides(loaded, {"sun.angular_radius_deg": sun_radius},
+                                    "--sun-radius")
+        with tempfile.TemporaryDirectory() as tmp:
+            report = run_validation(loaded, out or tmp, size=parse_size(size), plain_spp=spp,
+                                    quality=quality)
+        typer.echo(f"{report['scene']} {size}: hybrid {report['hybrid_spp']} spp + "
+                   f"{report['photons']} photons vs plain volpath {spp} spp")
+        for name, r in report["regions"].items():
+            typer.echo(f"  {name:6s} {r['pixels']:6d} px  mean hybrid {r['mean_hybrid']:.4f} "
+                       f"plain {r['mean_plain']:.4f}  rms diff {r['rms_difference']:.4f}  "
+                       f"rms noise {r['rms_noise']:.4f}  ratio {r['ratio']:.2f}  "
+                       f"mean diff {r['mean_difference_in_sigma']:+.1f} sigma")

@@ -1,0 +1,97 @@
+"""Direct sunlight on every receiver texel (no specular interaction), for the hybrid view.
+
+Each part's texel grid is rasterised in its own (u, v) space: a texel centre inside a triangle
+gets the barycentric position and (shading) normal of that point. Its direct irradiance,
+relative to the sun's, is the mean over ``rays`` directions sampled uniformly on the sun's
+disk of max(0, n . omega) * V, where V is a shadow ray against
+the full scene *with* the water: the dielectric surface blocks it, so points under water get
+nothing here (their sunlight comes from the light tracer), and no sun path is counted twice.
+Example::
+
+    rel = direct_irradiance(scene, tracer, part, grid, rays=4)     # (h, w) E_direct / E_sun
+"""
+
+from __future__ import annotations
+
+import math
+
+import drjit as dr  # imported after reference.variant.activate()
+import mitsuba as mi
+import numpy as np
+
+from reference.mitsuba_scene import Handles
+from reference.parts import Part, TexelGrid
+from scene.model import Scene
+
+
+def texel_surface(part: Part, grid: TexelGrid, jitter: np.ndarray | None = None):
+    """World positions, normals and geometric normals (h, w, 3) of the texel centres (plus
+    ``jitter`` in texels), and the mask of texels that lie on the part."""
+    h, w = grid.height, grid.width
+    ju, jv = (0.0, 0.0) if jitter is None else jitter
+    u = (np.arange(w) + 0.5 + ju) / w
+    v = (np.arange(h) + 0.5 + jv) / h
+    uu, vv = np.meshgrid(u, v)
+    position = np.zeros((h, w, 3))
+    normal = np.zeros((h, w, 3))
+    geo = np.zeros((h, w, 3))
+    covered = np.zeros((h, w), bool)
+    uv = part.normalised_uvs()
+    for tri in part.faces:
+        a, b, c = uv[tri]
+        lo, hi = np.minimum(np.minimum(a, b), c), np.maximum(np.maximum(a, b), c)
+        c0, c1 = max(int(lo[0] * w - 1), 0), min(int(hi[0] * w + 2), w)
+        r0, r1 = max(int(lo[1] * h - 1), 0), min(int(hi[1] * h + 2), h)
+        if c0 >= c1 or r0 >= r1:
+            continue
+        pu, pv = uu[r0:r1, c0:c1], vv[r0:r1, c0:c1]
+        det = (b[1] - c[1]) * (a[0] - c[0]) + (c[0] - b[0]) * (a[1] - c[1])
+        if abs(det) < 1e-14:
+            continue
+        l0 = ((b[1] - c[1]) * (pu - c[0]) + (c[0] - b[0]) * (pv - c[1])) / det
+        l1 = ((c[1] - a[1]) * (pu - c[0]) + (a[0] - c[0]) * (pv - c[1])) / det
+        l2 = 1.0 - l0 - l1
+        inside = (l0 >= -1e-9) & (l1 >= -1e-9) & (l2 >= -1e-9) & ~covered[r0:r1, c0:c1]
+        if not inside.any():
+            continue
+        bary = np.stack([l0, l1, l2], -1)[inside]
+        p3 = part.positions[tri]
+        n3 = part.normals[tri]
+        sub = (slice(r0, r1), slice(c0, c1))
+        position[sub][inside] = bary @ p3
+        n = bary @ n3
+        normal[sub][inside] = n / np.linalg.norm(n, axis=-1, keepdims=True)
+        g = np.cross(p3[1] - p3[0], p3[2] - p3[0])
+        g = g / max(np.linalg.norm(g), 1e-30)
+        geo[sub][inside] = g if np.dot(g, n3.mean(0)) >= 0 else -g
+        covered[sub] |= inside
+    return position, normal, geo, covered
+
+
+def direct_irradiance(scene: Scene, tracer: Handles, part: Part, grid: TexelGrid, *,
+                      rays: int = 4, seed: int = 0) -> np.ndarray:
+    """E_direct / E_sun (h, w) on the part's texels (0 off the part)."""
+    sun = np.asarray(scene.sun.direction, np.float64)
+    frame = mi.Frame3f(mi.Vector3f(*[float(c) for c in sun]))
+    cos_cut = float(math.cos(scene.sun.angular_radius))
+    sampler = mi.load_dict({"type": "independent"})
+    total = np.zeros((grid.height, grid.width))
+    position, normal, geo, covered = texel_surface(part, grid)
+    flat = covered.ravel()
+    if not flat.any():
+        return total
+    p, n, g = (a.reshape(-1, 3)[flat] for a in (position, normal, geo))
+    offset = p + g * (1e-4 * (1.0 + np.abs(p).max(-1, keepdims=True)))
+    origin = mi.Point3f(*[mi.Float(offset[:, i].astype(np.float32)) for i in range(3)])
+    for k in range(rays):
+        sampler.seed(dr.opaque(mi.UInt32, (seed * 613 + k * 31 + 1) % 2**32), len(p))
+        omega = frame.to_world(mi.warp.square_to_uniform_cone(sampler.next_2d(), cos_cut))
+        dr.eval(omega)
+        om = np.stack([np.asarray(omega.x), np.asarray(omega.y), np.asarray(omega.z)], -1)
+        cos = np.sum(n * om, -1)
+        lit = (cos > 0.0) & (np.sum(g * om, -1) > 0.0)
+        blocked = np.asarray(tracer.scene.ray_test(mi.Ray3f(origin, omega), mi.Bool(lit)))
+        value = np.zeros(flat.shape)
+        value[flat] = np.where(lit & ~blocked, cos, 0.0)
+        total += value.reshape(total.shape)
+    return total / rays

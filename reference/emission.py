@@ -1,0 +1,48 @@
+"""Emission textures of the hybrid view: radiance albedo / pi * E on each receiver texel.
+
+E = E_sun * (direct + traced): the direct sunlight of ``reference.direct_light`` (no specular
+interaction) plus the light tracer's irradiance through or off the water (at least one),
+bilinearly resampled from the caustic grid onto the part's finer emission grid, so that the
+product with the albedo pattern is taken texel by texel and the pattern stays sharp. A part's
+own constant emission (``Material.emission``) is added. Example::
+
+    textures = emission_textures(scene, parts, caustic_grids, grids, albedos, relative, direct)
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from reference.parts import Part, TexelGrid
+from scene.model import Scene
+
+
+def resample(source: TexelGrid, image: np.ndarray, target: TexelGrid) -> np.ndarray:
+    """A (h, w, c) texture on ``source`` bilinearly resampled at ``target``'s texel centres."""
+    u = (np.arange(target.width) + 0.5) / target.width
+    v = (np.arange(target.height) + 0.5) / target.height
+    uu, vv = np.meshgrid(u, v)
+    uv = np.stack([uu.ravel(), vv.ravel()], -1)
+    return source.sample_bilinear(image, uv).reshape(target.height, target.width, -1)
+
+
+def emission_textures(scene: Scene, parts: list[Part], caustic_grids: dict[str, TexelGrid],
+                      grids: dict[str, TexelGrid], albedos: dict[str, np.ndarray],
+                      relative: dict[str, np.ndarray],
+                      direct: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """Part name -> (h, w, 3) emitted radiance on ``grids``; parts that get no light are
+    left out."""
+    e_sun = np.asarray(scene.sun.irradiance, np.float64)
+    out = {}
+    for part in parts:
+        material = scene.material(part.material)
+        grid = grids[part.name]
+        e_rel = resample(caustic_grids[part.name], relative[part.name], grid)
+        e_rel = e_rel + direct[part.name][..., None]
+        if not np.any(e_rel > 0.0) and max(material.emission) <= 0.0:
+            continue
+        albedo = albedos.get(part.name, np.asarray(material.albedo, np.float64))
+        out[part.name] = albedo / math.pi * e_rel * e_sun + np.asarray(material.emission)
+    return out

@@ -1,0 +1,27 @@
+"""Errors of the reference renderer a user can fix; each is one line and the CLI exits 2.
+
+- ``LLVMError``: Dr.Jit's LLVM back end has no usable libLLVM (missing, or too old: LLVM 15
+  aborts the JIT with "Cannot select"); the message names the package to install.
+- ``VariantError``: a Mitsuba variant that does not exist or cannot run the reference.
+- ``NonFiniteOutputError``: a render produced NaN or infinity in one of its outputs.
+"""
+
+from __future__ import annotations
+
+from scene.errors import UserError
+
+
+class ReferenceUserError(UserError):
+    """Base of the reference renderer's user errors."""
+
+
+class LLVMError(ReferenceUserError):
+    pass
+
+
+class VariantError(ReferenceUserError):
+    pass
+
+
+class NonFiniteOutputError(ReferenceUserError):
+    pass

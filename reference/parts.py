@@ -1,0 +1,120 @@
+"""The scene's solids cut into *receiver parts*, each with its own texture space (pure numpy).
+
+A receiver part is one connected piece of a solid mesh (a box face, a cylinder cap, a wall),
+so that its texture coordinates (metres, from ``scene.geometry``) are one-to-one. Each part has
+a texel grid of ``texels_per_metre`` over its (u, v) box, capped at ``max_side`` texels per
+side; the light tracer accumulates irradiance on that grid and Mitsuba reads the albedo and the
+caustic emission from textures on it. Mitsuba sees the normalised coordinates
+``(u - u0) / (u1 - u0)``, row 0 of a texture at v = v0. Example::
+
+    parts = receiver_parts(scene)
+    grid = TexelGrid.for_part(parts[0], texels_per_metre=64)
+    albedo = albedo_texture(scene, parts[0], grid)      # (h, w, 3)
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import connected_components
+
+from scene.geometry import Mesh, solid_meshes
+from scene.model import Scene
+from scene.patterns import albedo_at
+
+
+@dataclass(frozen=True)
+class Part:
+    name: str
+    material: str
+    positions: np.ndarray  # (n, 3)
+    normals: np.ndarray  # (n, 3)
+    uvs: np.ndarray  # (n, 2) metres
+    faces: np.ndarray  # (m, 3)
+    uv_min: np.ndarray  # (2,)
+    uv_max: np.ndarray  # (2,)
+
+    @property
+    def uv_size(self) -> np.ndarray:
+        return np.maximum(self.uv_max - self.uv_min, 1e-6)
+
+    def normalised_uvs(self) -> np.ndarray:
+        return (self.uvs - self.uv_min) / self.uv_size
+
+
+@dataclass(frozen=True)
+class TexelGrid:
+    width: int
+    height: int
+    uv_min: np.ndarray
+    uv_size: np.ndarray
+
+    @classmethod
+    def for_part(cls, part: Part, texels_per_metre: float, max_side: int = 2048) -> TexelGrid:
+        w, h = (int(np.clip(np.ceil(s * texels_per_metre), 1, max_side)) for s in part.uv_size)
+        return cls(w, h, part.uv_min, part.uv_size)
+
+    @property
+    def texel_area(self) -> float:
+        """Area of one texel in (u, v) metres squared."""
+        return float(self.uv_size[0] * self.uv_size[1] / (self.width * self.height))
+
+    def centres(self) -> tuple[np.ndarray, np.ndarray]:
+        """(u, v) in metres of every texel centre, each (h, w)."""
+        u = self.uv_min[0] + (np.arange(self.width) + 0.5) * self.uv_size[0] / self.width
+        v = self.uv_min[1] + (np.arange(self.height) + 0.5) * self.uv_size[1] / self.height
+        return np.meshgrid(u, v)
+
+    def sample_bilinear(self, texture: np.ndarray, uv_norm: np.ndarray) -> np.ndarray:
+        """Bilinear lookup of a (h, w[, c]) texture at normalised (u, v) (n, 2), clamped."""
+        x = np.clip(uv_norm[:, 0] * self.width - 0.5, 0.0, self.width - 1.0)
+        y = np.clip(uv_norm[:, 1] * self.height - 0.5, 0.0, self.height - 1.0)
+        x0, y0 = np.floor(x).astype(int), np.floor(y).astype(int)
+        x1, y1 = np.minimum(x0 + 1, self.width - 1), np.minimum(y0 + 1, self.height - 1)
+        fx, fy = x - x0, y - y0
+        if texture.ndim == 3:
+            fx, fy = fx[:, None], fy[:, None]
+        top = texture[y0, x0] * (1 - fx) + texture[y0, x1] * fx
+        bottom = texture[y1, x0] * (1 - fx) + texture[y1, x1] * fx
+        return top * (1 - fy) + bottom * fy
+
+
+def split_mesh(mesh: Mesh) -> list[Part]:
+    """Connected components of a mesh (faces sharing vertices), as parts."""
+    n = len(mesh.positions)
+    rows = np.repeat(mesh.faces[:, 0], 2)
+    cols = mesh.faces[:, 1:].ravel()
+    graph = coo_matrix((np.ones(len(rows)), (rows, cols)), shape=(n, n))
+    count, labels = connected_components(graph, directed=False)
+    used = np.zeros(n, bool)
+    used[mesh.faces.ravel()] = True
+    parts = []
+    for k in range(count):
+        keep = (labels == k) & used
+        if not keep.any():
+            continue
+        index = -np.ones(n, np.int64)
+        index[keep] = np.arange(keep.sum())
+        faces = mesh.faces[keep[mesh.faces[:, 0]]]
+        uvs = mesh.uvs[keep]
+        name = mesh.name if count == 1 else f"{mesh.name}_{len(parts)}"
+        parts.append(Part(name, mesh.material, mesh.positions[keep], mesh.normals[keep], uvs,
+                          index[faces].astype(np.int32), uvs.min(0), uvs.max(0)))
+    return parts
+
+
+def receiver_parts(scene: Scene, segments: int = 64) -> list[Part]:
+    """Every diffuse solid of the scene (pool and objects) as receiver parts, in a fixed order."""
+    return [p for mesh in solid_meshes(scene, segments) for p in split_mesh(mesh)]
+
+
+def albedo_texture(scene: Scene, part: Part, grid: TexelGrid) -> np.ndarray:
+    """The part's albedo at its texel centres (h, w, 3), from ``scene.patterns``."""
+    u, v = grid.centres()
+    return albedo_at(scene.material(part.material), u, v)
+
+
+def has_pattern(scene: Scene, part: Part) -> bool:
+    return scene.material(part.material).pattern is not None

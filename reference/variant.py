@@ -1,0 +1,124 @@
+"""Choose and activate the Mitsuba variant, and find a libLLVM that Dr.Jit can use.
+
+Order: ``WATERBENCH_MITSUBA_VARIANT`` (or the ``variant`` argument) when given, else
+``cuda_ad_rgb`` where a CUDA device exists, else ``llvm_ad_rgb``, else ``scalar_rgb``. The LLVM
+back end needs libLLVM >= 16 (LLVM 15 aborts Dr.Jit's JIT with "Cannot select"; Debian's
+``libllvm19`` works); ``DRJIT_LIBLLVM_PATH`` is set to it *before* drjit is imported, unless
+the user has set it already. Example::
+
+    from reference.variant import activate
+    mi = activate()            # the mitsuba module, variant set (cached per process)
+"""
+
+from __future__ import annotations
+
+import glob
+import os
+import re
+from pathlib import Path
+
+from reference.errors import LLVMError, VariantError
+
+ENV_VARIANT = "WATERBENCH_MITSUBA_VARIANT"
+MIN_LLVM_MAJOR = 16
+SUPPORTED = ("cuda_ad_rgb", "llvm_ad_rgb", "scalar_rgb")
+LLVM_GLOBS = ("/usr/lib/x86_64-linux-gnu/libLLVM*.so*", "/usr/lib/aarch64-linux-gnu/libLLVM*.so*",
+              "/usr/lib/llvm-*/lib/libLLVM*.so*", "/usr/local/lib/libLLVM*.so*",
+              "/usr/lib64/libLLVM*.so*")
+INSTALL_HINT = "install Debian's libllvm19 (apt-get install libllvm19)"
+
+_active: str | None = None
+
+
+def llvm_major(path: str) -> int | None:
+    """LLVM major version from a library file name (libLLVM-19.so, libLLVM.so.19.1, ...)."""
+    name = Path(path).name
+    match = re.search(r"libLLVM-(\d+)", name) or re.search(r"libLLVM\.so\.(\d+)", name)
+    return int(match.group(1)) if match else None
+
+
+def choose_libllvm(candidates: list[str], preset: str | None = None) -> str:
+    """The newest usable libLLVM among ``candidates`` (or the user's ``preset`` path).
+
+    Raises ``LLVMError`` naming libllvm19 when only too-old versions (or none) exist.
+    """
+    if preset:
+        if not Path(preset).exists():
+            raise LLVMError(f"DRJIT_LIBLLVM_PATH={preset} does not exist; {INSTALL_HINT}")
+        major = llvm_major(preset)
+        if major is not None and major < MIN_LLVM_MAJOR:
+            raise LLVMError(f"DRJIT_LIBLLVM_PATH={preset} is LLVM {major}, too old for Dr.Jit "
+                            f"(needs >= {MIN_LLVM_MAJOR}); {INSTALL_HINT}")
+        return preset
+    found = [(llvm_major(c), c) for c in candidates if Path(c).exists()]
+    found = [(m, c) for m, c in found if m is not None]
+    usable = sorted((m, c) for m, c in found if m >= MIN_LLVM_MAJOR)
+    if usable:
+        return usable[-1][1]
+    if found:
+        versions = ", ".join(str(m) for m in sorted({m for m, _ in found}))
+        raise LLVMError(f"only LLVM {versions} found, too old for Dr.Jit "
+                        f"(needs >= {MIN_LLVM_MAJOR}); {INSTALL_HINT}")
+    raise LLVMError(f"no libLLVM found for Dr.Jit's LLVM back end; {INSTALL_HINT}")
+
+
+def system_libllvm() -> list[str]:
+    return sorted({p for pattern in LLVM_GLOBS for p in glob.glob(pattern)})
+
+
+def prepare_llvm() -> str:
+    """Point Dr.Jit at a usable libLLVM (before drjit is imported) and return its path."""
+    path = choose_libllvm(system_libllvm(), os.environ.get("DRJIT_LIBLLVM_PATH"))
+    os.environ["DRJIT_LIBLLVM_PATH"] = path
+    return path
+
+
+def _cuda_available() -> bool:
+    if not (Path("/dev/nvidia0").exists() or Path("/dev/nvidiactl").exists()):
+        return False
+    import drjit as dr
+
+    return bool(dr.has_backend(dr.JitBackend.CUDA))
+
+
+def choose_variant(requested: str | None = None) -> str:
+    """The variant name to use (no Mitsuba state is changed)."""
+    requested = requested or os.environ.get(ENV_VARIANT) or None
+    if requested:
+        if requested not in SUPPORTED:
+            raise VariantError(f"Mitsuba variant {requested!r} is not supported; "
+                               f"use one of {', '.join(SUPPORTED)}")
+        if requested == "llvm_ad_rgb":
+            prepare_llvm()
+        return requested
+    if _cuda_available():
+        return "cuda_ad_rgb"
+    try:
+        prepare_llvm()
+    except LLVMError:
+        if os.environ.get("DRJIT_LIBLLVM_PATH"):
+            raise
+        if any(llvm_major(c) for c in system_libllvm()):
+            raise
+        return "scalar_rgb"
+    return "llvm_ad_rgb"
+
+
+def activate(requested: str | None = None):
+    """Set the Mitsuba variant once per process and return the ``mitsuba`` module.
+
+    The reference's tracers are vectorised, so ``scalar_rgb`` is refused with a clear line.
+    """
+    global _active
+    name = choose_variant(requested) if (_active is None or requested) else _active
+    if name == "scalar_rgb":
+        raise VariantError(f"the reference needs a vectorised Mitsuba variant (llvm_ad_rgb or "
+                           f"cuda_ad_rgb), and only scalar_rgb is usable here; {INSTALL_HINT}")
+    import mitsuba as mi
+
+    if name not in mi.variants():
+        raise VariantError(f"this Mitsuba build has no variant {name!r}")
+    if mi.variant() != name:
+        mi.set_variant(name)
+    _active = name
+    return mi

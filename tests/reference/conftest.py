@@ -1,0 +1,37 @@
+"""Shared fixtures of the reference tests: small scenes and one cached preview render each."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import pytest
+from reference_scenes import small_pool
+
+from scene.loading import load_scene
+
+
+@pytest.fixture(scope="session")
+def preview_quality():
+    from reference.quality import preset
+
+    return dataclasses.replace(preset("preview"), photons=1 << 21, water_resolution=128)
+
+
+@pytest.fixture(scope="session")
+def flat_render(tmp_path_factory, preview_quality):
+    from reference import render_reference
+
+    out = tmp_path_factory.mktemp("flat_ref")
+    scene = load_scene("flat")
+    meta = render_reference(scene, out, size=(40, 32), quality=preview_quality)
+    return scene, out, meta
+
+
+@pytest.fixture(scope="session")
+def wavy_render(tmp_path_factory, preview_quality):
+    from reference import render_reference
+
+    out = tmp_path_factory.mktemp("wavy_ref")
+    scene = small_pool(waves=True, absorption=(0.4, 0.2, 0.1))
+    meta = render_reference(scene, out, size=(32, 32), quality=preview_quality)
+    return scene, out, meta

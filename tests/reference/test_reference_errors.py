@@ -1,0 +1,115 @@
+"""Variant selection, libLLVM detection and the one-line exit-2 errors of the reference CLI."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from reference.errors import LLVMError, VariantError
+from reference.variant import choose_libllvm, choose_variant, llvm_major
+
+ROOT = Path(__file__).resolve().parents[2]
+WATERBENCH = [sys.executable, "-m", "experiments.cli"]
+
+
+def touch(tmp_path, name):
+    path = tmp_path / name
+    path.write_bytes(b"")
+    return str(path)
+
+
+def test_llvm_major_reads_debian_names():
+    assert llvm_major("/usr/lib/x86_64-linux-gnu/libLLVM-19.so") == 19
+    assert llvm_major("/usr/lib/x86_64-linux-gnu/libLLVM.so.19.1") == 19
+    assert llvm_major("/usr/lib/x86_64-linux-gnu/libLLVM-14.0.6.so.1") == 14
+    assert llvm_major("/usr/lib/libfoo.so") is None
+
+
+def test_newest_usable_llvm_is_chosen(tmp_path):
+    old = touch(tmp_path, "libLLVM-15.so")
+    new = touch(tmp_path, "libLLVM-19.so")
+    assert choose_libllvm([old, new]) == new
+    assert choose_libllvm([new, old]) == new
+
+
+def test_only_old_llvm_names_libllvm19(tmp_path):
+    old = [touch(tmp_path, "libLLVM-14.so"), touch(tmp_path, "libLLVM-15.so")]
+    with pytest.raises(LLVMError, match="libllvm19") as info:
+        choose_libllvm(old)
+    assert "14, 15" in str(info.value) and "\n" not in str(info.value)
+
+
+def test_missing_llvm_names_libllvm19(tmp_path):
+    with pytest.raises(LLVMError, match="libllvm19"):
+        choose_libllvm([])
+    with pytest.raises(LLVMError, match="does not exist"):
+        choose_libllvm([], preset=str(tmp_path / "libLLVM-19.so"))
+    with pytest.raises(LLVMError, match="LLVM 15, too old"):
+        choose_libllvm([], preset=touch(tmp_path, "libLLVM-15.so"))
+
+
+def test_unknown_variant_is_a_user_error(monkeypatch):
+    monkeypatch.setenv("WATERBENCH_MITSUBA_VARIANT", "llvm_ad_spectral_fancy")
+    with pytest.raises(VariantError, match="not supported"):
+        choose_variant()
+    with pytest.raises(VariantError):
+        choose_variant("nope")
+
+
+def run_cli(args, env_extra=None):
+    env = {k: v for k, v in os.environ.items() if k != "WATERBENCH_MITSUBA_VARIANT"}
+    env.update(env_extra or {})
+    return subprocess.run(WATERBENCH + args, cwd=ROOT, env=env, capture_output=True,
+                          text=True, timeout=120)
+
+
+def test_too_old_llvm_exits_2_with_one_line(tmp_path):
+    old = touch(tmp_path, "libLLVM-15.so")
+    done = run_cli(["render", "reference", "--scene", "flat", "--out", str(tmp_path / "o"),
+                    "--size", "8x8", "--quality", "preview"], {"DRJIT_LIBLLVM_PATH": old})
+    assert done.returncode == 2
+    lines = done.stderr.strip().splitlines()
+    assert len(lines) == 1 and "libllvm19" in lines[0] and "LLVM 15" in lines[0]
+    missing = str(tmp_path / "gone" / "libLLVM-19.so")
+    done = run_cli(["render", "reference", "--scene", "flat", "--out", str(tmp_path / "o")],
+                   {"DRJIT_LIBLLVM_PATH": missing})
+    lines = done.stderr.strip().splitlines()
+    assert done.returncode == 2
+    assert len(lines) == 1 and "does not exist" in lines[0] and "libllvm19" in lines[0]
+
+
+def test_bad_scene_exits_2_with_one_line(tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[camera]\nposition = [0, 1, 2]\ntarget = [0, 0, 0]\n[sun]\n"
+                   "direction = [0, 1, 0]\n[water]\nior = -3.0\n")
+    done = run_cli(["render", "reference", "--scene", str(bad), "--out", str(tmp_path / "o")])
+    assert done.returncode == 2
+    lines = done.stderr.strip().splitlines()
+    assert len(lines) == 1 and "water.ior" in lines[0]
+    done = run_cli(["render", "reference", "--scene", "flat", "--out", str(tmp_path / "o"),
+                    "--size", "12by12"])
+    assert done.returncode == 2 and "--size" in done.stderr
+
+
+@pytest.mark.mitsuba
+def test_nan_in_an_output_exits_2_with_one_line(tmp_path, monkeypatch, capsys):
+    from experiments.cli import main
+    from reference import terms
+
+    def poisoned(scene, hybrid, size, **kwargs):
+        image = np.zeros((size[1], size[0], 3))
+        image[3, 2, 1] = np.nan
+        return image
+
+    monkeypatch.setattr(terms, "glint_image", poisoned)
+    code = main(["render", "reference", "--scene", "flat", "--out", str(tmp_path / "o"),
+                 "--size", "8x8", "--quality", "preview"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2
+    assert len(err) == 1 and "final" in err[0] and "NaN" in err[0]
+    assert not (tmp_path / "o" / "final.exr").exists()

@@ -1,0 +1,69 @@
+"""Receiver parts and their texel grids (pure numpy, no Mitsuba)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from reference_scenes import small_pool
+
+from reference.errors import ReferenceUserError
+from reference.parts import TexelGrid, albedo_texture, receiver_parts, split_mesh
+from reference.quality import preset
+from scene.geometry import object_mesh
+from scene.loading import load_scene
+from scene.model import SceneObject
+from scene.patterns import albedo_at
+
+
+def test_merged_meshes_split_into_one_to_one_uv_parts():
+    box = object_mesh(SceneObject(kind="box", center=(0, 0, 0), size=(1, 2, 3)), 0)
+    cylinder = object_mesh(SceneObject(kind="cylinder", center=(0, 0, 0), radius=0.2), 1, 16)
+    sphere = object_mesh(SceneObject(kind="sphere", center=(0, 0, 0), radius=0.5), 2, 16)
+    assert len(split_mesh(box)) == 6
+    assert len(split_mesh(cylinder)) == 3
+    assert len(split_mesh(sphere)) == 1
+    parts = split_mesh(box)
+    assert sum(len(p.faces) for p in parts) == len(box.faces)
+    for p in parts:
+        assert p.faces.max() < len(p.positions)
+        assert np.allclose(p.normals, p.normals[0])  # one face of the box each
+        uv = p.normalised_uvs()
+        assert uv.min() >= 0.0 and uv.max() <= 1.0
+
+
+def test_pool_parts_cover_every_solid():
+    scene = load_scene("pool")
+    names = [p.name for p in receiver_parts(scene)]
+    assert names[:5] == ["floor", "wall_west", "wall_east", "wall_north", "wall_south"]
+    assert len(names) == len(set(names)) == 9 + 1 + 3
+
+
+def test_albedo_texture_is_the_pattern_at_texel_centres():
+    scene = small_pool()
+    floor = receiver_parts(scene)[0]
+    grid = TexelGrid.for_part(floor, 50.0)
+    assert (grid.width, grid.height) == (100, 100)
+    texture = albedo_texture(scene, floor, grid)
+    u, v = grid.centres()
+    np.testing.assert_array_equal(texture, albedo_at(scene.material("tiles"), u, v))
+    assert len(np.unique(texture[..., 0])) == 2  # tiles and grout
+    assert grid.texel_area == pytest.approx(0.02**2)
+
+
+def test_bilinear_lookup_reproduces_a_linear_ramp():
+    scene = small_pool()
+    grid = TexelGrid.for_part(receiver_parts(scene)[0], 10.0)
+    u, v = grid.centres()
+    ramp = np.stack([u, v, u + v], -1)
+    rng = np.random.default_rng(0)
+    uv = rng.uniform(0.05, 0.95, (500, 2))
+    got = grid.sample_bilinear(ramp, uv)
+    np.testing.assert_allclose(got[:, 0], uv[:, 0] * 2.0, atol=1e-9)
+    np.testing.assert_allclose(got[:, 1], uv[:, 1] * 2.0, atol=1e-9)
+
+
+def test_quality_presets_grow_and_unknown_is_a_user_error():
+    p, s, q = preset("preview"), preset("standard"), preset("paper")
+    assert p.spp < s.spp < q.spp and p.photons < s.photons < q.photons
+    with pytest.raises(ReferenceUserError, match="preview, standard, paper"):
+        preset("ultra")
