@@ -60,6 +60,8 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("waterbench: interrupted; finished work is kept", file=sys.stderr)
         return 130
+    if status == 130:  # typer turns Ctrl-C into Exit(130)
+        print("waterbench: interrupted; finished work is kept", file=sys.stderr)
     return status if type(status) is int else 0  # a command's typer.Exit(code)
 
 

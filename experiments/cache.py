@@ -1,0 +1,172 @@
+"""Content-addressed render cache: one directory per render, named by a hash of its inputs.
+
+A render's key hashes everything that determines it: the resolved scene (as a dict, minus the
+free-text description; minus the ``realtime`` knobs for the reference, which ignores them),
+the image size, the renderer's options (variants and geometry, or quality and seed) and a code
+version hash of the renderer's and the scene package's source files. A render is made in a
+temporary directory under ``CACHE/.partial`` and renamed to ``CACHE/<renderer>-<key>`` only when
+complete, so the cache never holds a half-written render; an interrupted run leaves at most a
+partial directory, removed by the next run.
+
+``execute_render(spec, cache_dir)`` is the unit of work every executor runs (in this process,
+in a local worker process, or on a dask worker): it must stay a picklable top-level function.
+
+Example::
+
+    >>> spec = render_spec("reference", scene, (96, 96), {"quality": "preview", "seed": 0})
+    >>> meta = execute_render(spec, "results/smoke/renders")
+"""
+
+from __future__ import annotations
+
+import functools
+import hashlib
+import json
+import os
+import shutil
+import tempfile
+import time
+from pathlib import Path
+
+from scene.errors import UserError
+from scene.images import read_json, write_json
+from scene.loading import scene_from_dict, to_dict
+
+PACKAGE_ROOT = Path(__file__).resolve().parent.parent
+_SOURCE_SUFFIXES = (".py", ".glsl", ".toml")
+_RENDERER_PACKAGES = {"realtime": ("realtime", "scene"), "reference": ("reference", "scene")}
+PARTIAL = ".partial"
+
+
+@functools.cache
+def code_version(renderer: str) -> str:
+    """Hash of the source files (.py, .glsl, .toml) of a renderer and of ``scene``."""
+    digest = hashlib.sha256()
+    for package in _RENDERER_PACKAGES[renderer]:
+        root = PACKAGE_ROOT / package
+        for path in sorted(p for p in root.rglob("*") if p.suffix in _SOURCE_SUFFIXES):
+            if "__pycache__" in path.parts:
+                continue
+            digest.update(str(path.relative_to(PACKAGE_ROOT)).encode())
+            digest.update(b"\0")
+            digest.update(path.read_bytes())
+    return digest.hexdigest()[:16]
+
+
+def content_key(data) -> str:
+    text = json.dumps(data, sort_keys=True, separators=(",", ":"), default=str)
+    return hashlib.sha256(text.encode()).hexdigest()[:24]
+
+
+def render_spec(renderer: str, scene, size: tuple[int, int], options: dict) -> dict:
+    """The JSON-able description of one render, with its cache key."""
+    scene_dict = to_dict(scene)
+    scene_dict.pop("description", None)
+    if renderer == "reference":
+        scene_dict.pop("realtime", None)
+    scene_dict["camera"]["resolution"] = list(size)
+    spec = {"renderer": renderer, "scene": scene_dict, "size": list(size),
+            "options": dict(sorted(options.items())), "code": code_version(renderer)}
+    spec["key"] = content_key(spec)
+    return spec
+
+
+def render_dir(cache_dir, spec: dict) -> Path:
+    return Path(cache_dir) / f"{spec['renderer']}-{spec['key']}"
+
+
+def is_cached(cache_dir, spec: dict) -> bool:
+    return (render_dir(cache_dir, spec) / "meta.json").is_file()
+
+
+def read_meta(cache_dir, spec: dict) -> dict:
+    return read_json(render_dir(cache_dir, spec) / "meta.json")
+
+
+class RenderFailed(UserError):
+    """A renderer refused a render (bad scene, no GL context, NaN ...): one picklable line."""
+
+
+def execute_render(spec: dict, cache_dir: str, threads: int | None = None) -> dict:
+    """Render ``spec`` into the cache unless it is there already; returns its meta dict.
+
+    ``threads`` caps the threads of llvmpipe and Dr.Jit in this process (several workers on
+    one machine); it takes effect before the process's first render. A renderer's
+    ``UserError`` comes back as ``RenderFailed`` (it must cross process boundaries).
+    """
+    try:
+        return _execute_render(spec, cache_dir, threads)
+    except UserError as error:
+        raise RenderFailed(f"{spec['renderer']} render {spec.get('label', spec['key'])}: "
+                           f"{error}") from None
+
+
+def _execute_render(spec: dict, cache_dir: str, threads: int | None) -> dict:
+    final = render_dir(cache_dir, spec)
+    if (final / "meta.json").is_file():
+        return read_json(final / "meta.json")
+    if threads:
+        os.environ.setdefault("LP_NUM_THREADS", str(threads))
+    partial_root = Path(cache_dir) / PARTIAL
+    partial_root.mkdir(parents=True, exist_ok=True)
+    work = Path(tempfile.mkdtemp(prefix=f"{final.name}.{os.getpid()}.", dir=partial_root))
+    try:
+        scene = scene_from_dict(spec["scene"], f"render {spec['key']}")
+        size = tuple(spec["size"])
+        options = spec["options"]
+        start = time.perf_counter()
+        if spec["renderer"] == "realtime":
+            import realtime
+
+            meta = realtime.render_realtime(scene, work, size=size, variants=options["variants"],
+                                            geometry=options["geometry"])
+        else:
+            import reference
+
+            if threads:
+                import drjit
+
+                drjit.set_thread_count(threads)
+            meta = reference.render_reference(scene, work, size=size,
+                                              quality=options["quality"], seed=options["seed"])
+        wall_s = time.perf_counter() - start
+        write_json(work / "spec.json", {**spec, "wall_s": wall_s})
+        meta = dict(meta)
+        meta.setdefault("total_ms", wall_s * 1000.0)
+        # meta.json last: its presence marks a complete render.
+        write_json(work / "meta.json", meta)
+        try:
+            os.rename(work, final)
+        except OSError:
+            if not (final / "meta.json").is_file():
+                raise
+        return meta
+    finally:
+        if work.exists():
+            shutil.rmtree(work, ignore_errors=True)
+
+
+def clean_partials(cache_dir) -> int:
+    """Remove partial renders left by processes that no longer run; returns how many."""
+    root = Path(cache_dir) / PARTIAL
+    removed = 0
+    for path in root.glob("*") if root.is_dir() else ():
+        try:
+            pid = int(path.name.split(".")[1])
+        except (IndexError, ValueError):
+            pid = -1
+        if pid > 0 and _alive(pid):
+            continue
+        shutil.rmtree(path, ignore_errors=True)
+        removed += 1
+    return removed
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True

@@ -1,0 +1,204 @@
+"""Paper figures from a study's results and cached renders (never re-renders anything).
+
+Written to ``OUT/figures/``, each as PDF (TrueType fonts embedded, ``pdf.fonttype`` 42) and PNG:
+
+- ``crops_<effect>``: per scene a row real-time | reference | error map with a colour bar,
+  cropped to the effect's mask, from the baseline ``seed`` renders;
+- ``sweep_<parameter>``: per effect the primary metric against the swept value, one line per
+  scene and variant, with the noise-floor band (the region a score cannot be told from the
+  reference's own seed-to-seed noise);
+- ``summary.md`` and ``summary.tex``: the summary table (``experiments.tables``).
+
+Example::
+
+    >>> paths = make_figures("results/smoke")
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from experiments.effects import EFFECTS, load_buffers
+from experiments.metrics import METRICS
+from experiments.results import read_results
+from experiments.tables import summary_table, to_latex, to_markdown
+from scene.errors import UserError
+from scene.images import _atomic, read_json, tonemap
+
+CROP_MARGIN = 4  # pixels around the mask's bounding box
+
+
+def make_figures(out_dir) -> list[Path]:
+    """Every figure and table of the study in ``out_dir``; returns the written paths."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    matplotlib.rcParams.update({"pdf.fonttype": 42, "ps.fonttype": 42, "font.size": 8})
+    out_dir = Path(out_dir)
+    table = read_results(out_dir)
+    cache_dir = _cache_dir(out_dir)
+    figures_dir = out_dir / "figures"
+    figures_dir.mkdir(parents=True, exist_ok=True)
+    written = []
+    summary = summary_table(table)
+    for name, text in (("summary.md", to_markdown(summary)), ("summary.tex", to_latex(summary))):
+        _atomic(figures_dir / name, lambda tmp, text=text: Path(tmp).write_text(text))
+        written.append(figures_dir / name)
+    for effect in [e for e in EFFECTS if e in set(table.effect)]:
+        figure = crops_figure(table, effect, cache_dir)
+        if figure is not None:
+            written += _save(figure, figures_dir / f"crops_{effect}")
+    for parameter in sorted(p for p in set(table.parameter) if p):
+        written += _save(sweep_figure(table, parameter), figures_dir / f"sweep_{_slug(parameter)}")
+    return written
+
+
+def _cache_dir(out_dir: Path) -> Path:
+    info = out_dir / "study.json"
+    if not info.is_file():
+        raise UserError(f"{out_dir}: not a study output directory (no study.json)")
+    return Path(read_json(info)["cache_dir"])
+
+
+def _slug(text: str) -> str:
+    return "".join(c if c.isalnum() else "_" for c in text)
+
+
+def _save(figure, stem: Path) -> list[Path]:
+    import matplotlib.pyplot as plt
+
+    paths = []
+    for suffix in (".pdf", ".png"):
+        path = stem.with_suffix(suffix)
+        _atomic(path, lambda tmp, s=suffix: figure.savefig(tmp, format=s[1:], dpi=150,
+                                                            bbox_inches="tight"))
+        paths.append(path)
+    plt.close(figure)
+    return paths
+
+
+def crop_box(mask: np.ndarray | None, shape, margin: int = CROP_MARGIN) -> tuple[slice, slice]:
+    """Rows and columns of the mask's bounding box, grown by ``margin`` (all if empty)."""
+    if mask is None or not mask.any():
+        return slice(0, shape[0]), slice(0, shape[1])
+    rows, cols = np.nonzero(mask)
+    return (slice(max(rows.min() - margin, 0), min(rows.max() + margin + 1, shape[0])),
+            slice(max(cols.min() - margin, 0), min(cols.max() + margin + 1, shape[1])))
+
+
+def display_and_error(effect_name: str, test: dict, reference: dict):
+    """(test image, reference image, error map, error label) for display, masked."""
+    effect = EFFECTS[effect_name]
+    buffer = effect.buffer
+    a, b = np.asarray(test[buffer], np.float64), np.asarray(reference[buffer], np.float64)
+    mask = None
+    if effect.mask is not None:
+        mask = (test[effect.mask] > 0.5) & (reference[effect.mask] > 0.5)
+    if effect.kind == "geometry":
+        error, label = np.linalg.norm(a - b, axis=-1), "position error (m)"
+        a, b = _normal_display(test["normal"]), _normal_display(reference["normal"])
+    elif effect.kind == "image":
+        a, b = tonemap(a), tonemap(b)
+        error, label = np.abs(a - b).mean(-1), "|tone-mapped difference|"
+    else:
+        error, label = np.abs(a - b), "absolute error"
+        if error.ndim == 3:
+            error = error.mean(-1)
+        a, b = np.clip(a / effect.value_range, 0, 1), np.clip(b / effect.value_range, 0, 1)
+    if mask is not None:
+        error = np.where(mask, error, np.nan)
+    return a, b, error, label, mask
+
+
+def _normal_display(normal) -> np.ndarray:
+    return np.clip(0.5 * (np.asarray(normal, np.float64) + 1.0), 0.0, 1.0)
+
+
+def crops_figure(table: pd.DataFrame, effect_name: str, cache_dir: Path):
+    import matplotlib.pyplot as plt
+
+    chosen = table[(table.effect == effect_name) & (table.parameter == "")
+                   & (table.variant == "seed")]
+    primary = chosen[chosen.metric == EFFECTS[effect_name].primary_metric]
+    rows = (primary if not primary.empty else chosen).drop_duplicates("scene")
+    rows = [r for r in rows.itertuples()
+            if (cache_dir / f"realtime-{r.realtime_hash}").is_dir()
+            and (cache_dir / f"reference-{r.reference_hash}").is_dir()]
+    if not rows:
+        return None
+    effect = EFFECTS[effect_name]
+    stems = {effect.buffer} | ({effect.mask} if effect.mask else set())
+    if effect.kind == "geometry":
+        stems |= {"normal"}
+    figure, axes = plt.subplots(len(rows), 3, figsize=(7.0, 2.4 * len(rows)), squeeze=False)
+    for i, row in enumerate(rows):
+        test = load_buffers(cache_dir / f"realtime-{row.realtime_hash}", stems)
+        reference = load_buffers(cache_dir / f"reference-{row.reference_hash}", stems)
+        a, b, error, label, mask = display_and_error(effect_name, test, reference)
+        ys, xs = crop_box(mask, error.shape)
+        scalar = a.ndim == 2
+        for ax, image, title in ((axes[i, 0], a, "real-time"), (axes[i, 1], b, "reference")):
+            ax.imshow(image[ys, xs], cmap="gray" if scalar else None, vmin=0, vmax=1,
+                      interpolation="nearest")
+            ax.set_title(f"{row.scene}: {title}")
+        shown = axes[i, 2].imshow(error[ys, xs], cmap="magma", interpolation="nearest")
+        axes[i, 2].set_title(f"{effect_name} error ({row.metric} {row.score:.3g})")
+        figure.colorbar(shown, ax=axes[i, 2], label=label, fraction=0.046, pad=0.04)
+        for ax in axes[i]:
+            ax.set_xticks([])
+            ax.set_yticks([])
+    figure.tight_layout()
+    return figure
+
+
+def sweep_values(values: pd.Series) -> tuple[np.ndarray, list[str] | None]:
+    """x positions of swept values: the numbers, or 0..n-1 with tick labels for strings."""
+    numbers = pd.to_numeric(values, errors="coerce")
+    if numbers.notna().all():
+        return numbers.to_numpy(float), None
+    labels = list(dict.fromkeys(values))
+    return np.array([labels.index(v) for v in values], float), labels
+
+
+def sweep_figure(table: pd.DataFrame, parameter: str):
+    import matplotlib.pyplot as plt
+
+    rows = table[table.parameter == parameter]
+    effects = [e for e in EFFECTS if e in set(rows.effect)]
+    figure, axes = plt.subplots(1, len(effects), figsize=(3.2 * len(effects), 2.6),
+                                squeeze=False)
+    for ax, effect_name in zip(axes[0], effects):
+        metric = EFFECTS[effect_name].primary_metric
+        chosen = rows[(rows.effect == effect_name) & (rows.metric == metric)]
+        if chosen.empty:  # the study computed other metrics only
+            metric = rows[rows.effect == effect_name].metric.iloc[0]
+            chosen = rows[(rows.effect == effect_name) & (rows.metric == metric)]
+        for (scene, variant), group in chosen.groupby(["scene", "variant"], sort=True):
+            x, labels = sweep_values(group.value)
+            order = np.argsort(x)
+            line, = ax.plot(x[order], group.score.to_numpy()[order], marker="o", ms=3,
+                            label=f"{scene} {variant}")
+            floor = group.noise_floor.to_numpy()[order]
+            finite = np.isfinite(floor)
+            limit = 0.0
+            if METRICS[metric].higher_is_better:
+                limit = 1.0 if metric == "ssim" else float(np.nanmax(floor[finite], initial=0))
+            if finite.any():
+                ax.fill_between(x[order][finite], floor[finite], limit, color=line.get_color(),
+                                alpha=0.15, linewidth=0)
+            if labels is not None:
+                ax.set_xticks(range(len(labels)), labels)
+        x, labels = sweep_values(chosen.value)
+        if labels is None and x.min() > 0 and x.max() / x.min() >= 16:
+            ax.set_xscale("log", base=2)  # map sizes and other resolutions
+        unit = METRICS[metric].unit
+        ax.set_title(effect_name)
+        ax.set_xlabel(parameter)
+        ax.set_ylabel(metric + (f" ({unit})" if unit else ""))
+        ax.legend(fontsize=6)
+    figure.suptitle("shaded: within the reference's noise floor", fontsize=7)
+    figure.tight_layout()
+    return figure

@@ -1,0 +1,113 @@
+"""Expand a study into the renders it needs and the comparisons (evaluations) it makes.
+
+For every scene and every *point* (the baseline, then each value of each sweep, one parameter
+at a time) the plan holds one real-time render per variant set (all ``seed``, plus one per
+non-seed variant of an effect, which changes only that effect) and two reference renders
+(the study's two seeds). Each evaluation compares one effect of one real-time render with the
+first reference seed, and the second seed with the first (the noise floor). Renders shared
+between evaluations (e.g. the reference when only ``realtime.*`` knobs are swept) appear once.
+
+Example::
+
+    >>> plan = make_plan(load_study("smoke"), {"geometry": ["seed", "normal_map"]})
+    >>> len(plan.renders), len(plan.evaluations)
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+
+from experiments.cache import content_key, render_spec
+from experiments.study import Study
+from scene.loading import with_overrides
+
+BASELINE = ""  # the ``parameter`` of rows measured at the scene's own values
+
+
+@dataclass(frozen=True)
+class Evaluation:
+    study: str
+    scene: str
+    effect: str
+    variant: str
+    parameter: str
+    value: str
+    metrics: tuple[str, ...]
+    realtime: str  # render keys
+    reference: str
+    noise: str
+    key: str
+
+
+@dataclass(frozen=True)
+class Plan:
+    study: Study
+    renders: dict[str, dict]  # key -> render spec, in a useful order
+    evaluations: tuple[Evaluation, ...]
+
+    def label(self, key: str) -> str:
+        spec = self.renders[key]
+        return f"{spec['renderer']} {spec.get('label', key[:8])}"
+
+
+def value_label(value) -> str:
+    return value if isinstance(value, str) else json.dumps(value)
+
+
+def points(study: Study, label: str):
+    """(parameter, value label, scene, effects) for the baseline and every sweep value."""
+    scene = study.scenes[label]
+    yield BASELINE, "", scene, study.effects
+    for sweep in study.sweeps:
+        if label not in sweep.scenes:
+            continue
+        for value in sweep.values:
+            yield (sweep.parameter, value_label(value),
+                   with_overrides(scene, {sweep.parameter: value}, study.source), sweep.effects)
+
+
+def make_plan(study: Study, known_variants: dict[str, list[str]]) -> Plan:
+    """``known_variants`` is ``realtime.effect_variants()``: the effects that take a variant."""
+    renders: dict[str, dict] = {}
+    evaluations: list[Evaluation] = []
+    seed_variants = {effect: "seed" for effect in sorted(known_variants)}
+    metrics_code = code_version_of_metrics()
+
+    def add(spec, label):
+        renders.setdefault(spec["key"], {**spec, "label": label})
+        return spec["key"]
+
+    for label in study.scenes:
+        size = study.scene_size(label)
+        for parameter, value, scene, effects in points(study, label):
+            where = f"{label}" + (f" {parameter}={value}" if parameter else "")
+            refs = [add(render_spec("reference", scene, size,
+                                    {"quality": study.quality, "seed": seed}),
+                        f"{where} seed {seed}") for seed in study.seeds]
+            for effect in effects:
+                for variant in study.variants[effect]:
+                    variants = dict(seed_variants)
+                    if variant != "seed":
+                        variants[effect] = variant
+                    rt = add(render_spec("realtime", scene, size,
+                                         {"variants": variants, "geometry": study.geometry}),
+                             where + ("" if variant == "seed" else f" {effect}={variant}"))
+                    metrics = study.metrics[effect]
+                    key = content_key([study.name, label, effect, variant, parameter, value,
+                                       rt, refs, metrics, metrics_code])
+                    evaluations.append(Evaluation(study.name, label, effect, variant, parameter,
+                                                  value, metrics, rt, refs[0], refs[1], key))
+    return Plan(study, renders, tuple(evaluations))
+
+
+def code_version_of_metrics() -> str:
+    """Hash of the comparison code, so that a changed metric recomputes its rows."""
+    import hashlib
+    from pathlib import Path
+
+    here = Path(__file__).resolve().parent
+    digest = hashlib.sha256()
+    for name in ("metrics.py", "effects.py"):
+        digest.update((here / name).read_bytes())
+    return digest.hexdigest()[:16]

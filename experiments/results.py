@@ -1,0 +1,90 @@
+"""Results in long format: one row per (scene, effect, variant, sweep point, metric).
+
+Columns: study, scene, effect, variant, parameter, value, metric, score, noise_floor, resolved,
+higher_is_better, realtime_ms, reference_s, realtime_hash, reference_hash, noise_hash, versions
+(JSON of package versions). ``parameter`` is "" (and ``value`` "") on baseline rows; ``value``
+is a string (numbers as JSON) so that sweeps over strings (``realtime.shadow_culling``) fit.
+
+Rows of each evaluation are written to ``OUT/rows/<key>.json`` atomically as soon as they are
+computed, so an interrupted run keeps them; ``results.parquet`` and ``results.csv`` are then
+rewritten atomically from the rows of the current plan.
+
+Example::
+
+    >>> table = read_results("results/smoke")
+    >>> table[table.metric == "ssim"][["scene", "effect", "score", "noise_floor"]]
+"""
+
+from __future__ import annotations
+
+import functools
+import importlib.metadata
+import json
+from pathlib import Path
+
+import pandas as pd
+
+from scene.images import _atomic, read_json, write_json
+
+COLUMNS = ("study", "scene", "effect", "variant", "parameter", "value", "metric", "score",
+           "noise_floor", "resolved", "higher_is_better", "realtime_ms", "reference_s",
+           "realtime_hash", "reference_hash", "noise_hash", "versions")
+_PACKAGES = ("waterbench", "numpy", "mitsuba", "drjit", "moderngl", "scikit-image",
+             "flip-evaluator", "colour-science", "OpenEXR")
+
+
+@functools.lru_cache(maxsize=1)
+def package_versions() -> str:
+    versions = {}
+    for name in _PACKAGES:
+        try:
+            versions[name] = importlib.metadata.version(name)
+        except importlib.metadata.PackageNotFoundError:
+            versions[name] = None
+    return json.dumps(versions, sort_keys=True)
+
+
+def rows_dir(out_dir) -> Path:
+    return Path(out_dir) / "rows"
+
+
+def rows_path(out_dir, key: str) -> Path:
+    return rows_dir(out_dir) / f"{key}.json"
+
+
+def has_rows(out_dir, key: str) -> bool:
+    return rows_path(out_dir, key).is_file()
+
+
+def save_rows(out_dir, key: str, rows: list[dict]) -> None:
+    """Store one evaluation's rows (atomically; JSON keeps inf and NaN scores)."""
+    write_json(rows_path(out_dir, key), rows)
+
+
+def load_rows(out_dir, key: str) -> list[dict]:
+    return read_json(rows_path(out_dir, key))
+
+
+def write_results(out_dir, rows: list[dict]) -> pd.DataFrame:
+    """Write ``results.parquet`` and ``results.csv`` (each atomically); returns the table."""
+    table = pd.DataFrame(rows, columns=list(COLUMNS))
+    for column in ("score", "noise_floor", "realtime_ms", "reference_s"):
+        table[column] = table[column].astype("float64")
+    for column in ("resolved", "higher_is_better"):
+        table[column] = table[column].astype("bool")
+    out_dir = Path(out_dir)
+    _atomic(out_dir / "results.parquet", lambda tmp: table.to_parquet(tmp, index=False))
+    _atomic(out_dir / "results.csv", lambda tmp: table.to_csv(tmp, index=False))
+    return table
+
+
+def read_results(out_dir) -> pd.DataFrame:
+    path = Path(out_dir) / "results.parquet"
+    if not path.is_file():
+        from scene.errors import UserError
+
+        raise UserError(f"{path}: no results here; run `waterbench study run` first")
+    table = pd.read_parquet(path)
+    table["parameter"] = table["parameter"].fillna("")
+    table["value"] = table["value"].fillna("")
+    return table

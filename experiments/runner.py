@@ -1,0 +1,146 @@
+"""Run a study: render what is not cached, compare what is not compared, write the results.
+
+Layout of an output directory ``OUT``::
+
+    OUT/study.json                the study's name and source, for ``study figures``
+    OUT/renders/<renderer>-<key>/ cached render directories (see ``experiments.cache``)
+    OUT/rows/<key>.json           one evaluation's rows, written atomically when computed
+    OUT/results.parquet, .csv     every row of the current plan (rewritten atomically)
+
+Re-running computes only what changed: a render whose key exists is reused and an evaluation
+whose rows exist is not recomputed. An interruption (Ctrl-C) keeps every finished render and
+row and writes the results of what is done.
+
+Example::
+
+    >>> summary = run_study(load_study("smoke"), "results/smoke", workers=1)
+    >>> summary.table.head()
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import pandas as pd
+
+from experiments import results
+from experiments.cache import clean_partials, is_cached, read_meta, render_dir
+from experiments.effects import EFFECTS, compare_dirs
+from experiments.executors import run_renders
+from experiments.metrics import METRICS, resolved
+from experiments.plan import Evaluation, Plan, make_plan
+from experiments.progress import StudyProgress
+from experiments.study import Study
+from scene.images import write_json
+
+
+@dataclass
+class RunSummary:
+    out_dir: Path
+    cache_dir: Path
+    table: pd.DataFrame
+    renders_done: int
+    renders_cached: int
+    evaluations_done: int
+    evaluations_cached: int
+    wall_s: float
+
+
+def known_variants() -> dict[str, list[str]]:
+    import realtime
+
+    return realtime.effect_variants()
+
+
+def run_study(study: Study, out_dir, *, executor: str = "local", workers: int | None = None,
+              scheduler: str | None = None, cache_dir=None, show_progress: bool = True,
+              variants: dict[str, list[str]] | None = None) -> RunSummary:
+    start = time.perf_counter()
+    out_dir = Path(out_dir)
+    cache_dir = Path(cache_dir) if cache_dir is not None else out_dir / "renders"
+    out_dir.mkdir(parents=True, exist_ok=True)
+    cache_dir.mkdir(parents=True, exist_ok=True)
+    clean_partials(cache_dir)
+    write_json(out_dir / "study.json", {"name": study.name, "source": study.source,
+                                        "cache_dir": str(cache_dir.resolve())})
+    plan = make_plan(study, variants if variants is not None else known_variants())
+    todo = [e for e in plan.evaluations if not results.has_rows(out_dir, e.key)]
+    needed = []
+    for evaluation in todo:
+        for key in (evaluation.reference, evaluation.noise, evaluation.realtime):
+            if key not in needed and not is_cached(cache_dir, plan.renders[key]):
+                needed.append(key)
+    cached = len({k for e in plan.evaluations for k in (e.reference, e.noise, e.realtime)}
+                 - set(needed))
+    ready = {k for k in plan.renders if k not in needed}
+    waiting = list(todo)
+    evaluated = 0
+
+    with StudyProgress(len(needed) + len(todo), enabled=show_progress) as progress:
+        def evaluate_ready():
+            nonlocal evaluated
+            for evaluation in [e for e in waiting
+                               if {e.realtime, e.reference, e.noise} <= ready]:
+                progress.start(f"comparing {evaluation.scene} {evaluation.effect}")
+                rows = evaluate(plan, evaluation, cache_dir)
+                results.save_rows(out_dir, evaluation.key, rows)
+                waiting.remove(evaluation)
+                evaluated += 1
+                progress.finish(f"comparing {evaluation.scene} {evaluation.effect}")
+
+        def on_done(key, _meta):
+            ready.add(key)
+            progress.finish(plan.label(key))
+            evaluate_ready()
+
+        try:
+            evaluate_ready()
+            run_renders(executor, [plan.renders[k] for k in needed], cache_dir,
+                        workers=workers, scheduler=scheduler,
+                        on_start=lambda key: progress.start(plan.label(key)), on_done=on_done)
+        finally:
+            table = collect(plan, out_dir)
+    return RunSummary(out_dir, cache_dir, table, len(needed), cached, evaluated,
+                      len(plan.evaluations) - len(todo), time.perf_counter() - start)
+
+
+def collect(plan: Plan, out_dir) -> pd.DataFrame:
+    """Write results.parquet / .csv from the rows of the plan's finished evaluations."""
+    rows = []
+    for evaluation in plan.evaluations:
+        if results.has_rows(out_dir, evaluation.key):
+            rows.extend(results.load_rows(out_dir, evaluation.key))
+    return results.write_results(out_dir, rows)
+
+
+def evaluate(plan: Plan, evaluation: Evaluation, cache_dir) -> list[dict]:
+    """The rows of one evaluation: each metric against reference seed 0, and the same metric
+    between the two reference seeds (the noise floor)."""
+    effect = EFFECTS[evaluation.effect]
+    rt_spec = plan.renders[evaluation.realtime]
+    ref_spec = plan.renders[evaluation.reference]
+    noise_spec = plan.renders[evaluation.noise]
+    reference_dir = render_dir(cache_dir, ref_spec)
+    scores = compare_dirs(effect, render_dir(cache_dir, rt_spec), reference_dir,
+                          evaluation.metrics)
+    floors = compare_dirs(effect, render_dir(cache_dir, noise_spec), reference_dir,
+                          evaluation.metrics)
+    rt_meta = read_meta(cache_dir, rt_spec)
+    ref_meta = read_meta(cache_dir, ref_spec)
+    rows = []
+    for metric in evaluation.metrics:
+        rows.append({
+            "study": evaluation.study, "scene": evaluation.scene, "effect": evaluation.effect,
+            "variant": evaluation.variant, "parameter": evaluation.parameter,
+            "value": evaluation.value, "metric": metric, "score": scores[metric],
+            "noise_floor": floors[metric],
+            "resolved": resolved(metric, scores[metric], floors[metric]),
+            "higher_is_better": METRICS[metric].higher_is_better,
+            "realtime_ms": float(rt_meta.get("total_ms", float("nan"))),
+            "reference_s": float(ref_meta.get("total_ms", float("nan"))) / 1000.0,
+            "realtime_hash": evaluation.realtime, "reference_hash": evaluation.reference,
+            "noise_hash": evaluation.noise, "versions": results.package_versions(),
+        })
+    return rows

@@ -1,0 +1,105 @@
+"""The smoke study for real (both renderers), the regression thresholds, and a degraded knob.
+
+The smoke study runs once per session through the command line; the other tests reuse its
+output and its render cache (the reference ignores ``realtime.*`` knobs, so the degraded run
+re-renders the real-time side only).
+"""
+
+import math
+import shutil
+
+import pytest
+
+from experiments import thresholds as th
+from experiments.cache import render_dir
+from experiments.cli import main
+from experiments.effects import EFFECTS
+from experiments.plan import make_plan
+from experiments.results import read_results
+from experiments.runner import known_variants, run_study
+from experiments.study import load_study, study_from_dict
+
+pytestmark = [pytest.mark.gl, pytest.mark.mitsuba, pytest.mark.slow]
+
+
+@pytest.fixture(scope="module")
+def smoke(tmp_path_factory):
+    out = tmp_path_factory.mktemp("smoke") / "out"
+    assert main(["study", "run", "smoke", "--out", str(out), "--no-progress"]) == 0
+    return out
+
+
+def test_smoke_covers_every_effect_with_a_noise_floor(smoke):
+    table = read_results(smoke)
+    baseline = table[(table.parameter == "") & (table.variant == "seed")]
+    assert set(baseline.effect) == set(EFFECTS)
+    for effect in EFFECTS.values():
+        rows = baseline[baseline.effect == effect.name]
+        assert set(rows.metric) == set(effect.metrics), effect.name
+        assert all(math.isfinite(s) for s in rows.score), effect.name
+        assert not rows.noise_floor.isna().any(), effect.name
+    assert (table.realtime_ms > 0).all() and (table.reference_s > 0).all()
+    variants = set(zip(table.effect, table.variant))
+    assert {("geometry", "normal_map"), ("fresnel", "schlick")} <= variants
+
+
+def test_rerun_renders_nothing(smoke, capsys):
+    assert main(["study", "run", "smoke", "--out", str(smoke), "--no-progress"]) == 0
+    out = capsys.readouterr().out
+    assert "0 renders made" in out and "0 comparisons made" in out
+
+
+def test_smoke_scores_stay_within_the_shipped_thresholds(smoke):
+    bounds = th.load_thresholds()
+    table = read_results(smoke)
+    assert th.checked_count(table, bounds) >= 20
+    failures = th.check(table, bounds)
+    assert not failures, "\n".join(str(f) for f in failures)
+
+
+def test_a_degraded_caustic_map_crosses_its_bound(smoke, tmp_path):
+    smoke_study = load_study("smoke")
+    data = {"name": "degraded", "scenes": list(smoke_study.scenes), "effects": ["caustics"],
+            "size": list(smoke_study.size), "quality": smoke_study.quality,
+            "overrides": {"realtime.caustic_map_size": 8}}
+    study = study_from_dict(data, "degraded.toml", known_variants=known_variants())
+    summary = run_study(study, tmp_path / "degraded", cache_dir=smoke / "renders",
+                        show_progress=False)
+    assert summary.renders_done == 1  # the reference came from the smoke study's cache
+    failures = th.check(summary.table, th.load_thresholds())
+    assert any(f.effect == "caustics" for f in failures), summary.table[["metric", "score"]]
+
+
+def test_figures_of_the_smoke_study(smoke):
+    assert main(["study", "figures", str(smoke)]) == 0
+    figures = smoke / "figures"
+    assert (figures / "crops_caustics.pdf").is_file()
+    assert (figures / "sweep_realtime_caustic_map_size.png").is_file()
+    assert "| pool | caustics | seed |" in (figures / "summary.md").read_text()
+
+
+def test_dask_local_cluster_gives_the_local_results(smoke, tmp_path):
+    """A dask LocalCluster renders the smoke study's reference (seed 0) and real-time view
+    afresh; the scores equal the ones of the local run (the seed-1 reference is copied over
+    from the smoke cache to keep the test short)."""
+    smoke_study = load_study("smoke")
+    data = {"name": "smoke", "scenes": ["pool"], "effects": ["fresnel", "caustics", "composite"],
+            "size": list(smoke_study.size), "quality": smoke_study.quality}
+    study = study_from_dict(data, "dask.toml", known_variants=known_variants())
+    plan = make_plan(study, known_variants())
+    evaluation = plan.evaluations[0]
+    cache = tmp_path / "cache"
+    noise = render_dir(smoke / "renders", plan.renders[evaluation.noise])
+    shutil.copytree(noise, cache / noise.name)
+    summary = run_study(study, tmp_path / "dask", executor="dask", workers=1, cache_dir=cache,
+                        show_progress=False)
+    assert summary.renders_done == 2 and summary.renders_cached == 1
+    local = read_results(smoke)
+    columns = ["effect", "metric", "realtime_hash", "reference_hash", "noise_hash"]
+    local = local[(local.parameter == "") & (local.variant == "seed")
+                  & local.effect.isin(data["effects"])]
+    a = local.sort_values(columns).reset_index(drop=True)
+    b = summary.table.sort_values(columns).reset_index(drop=True)
+    assert a[columns].equals(b[columns])  # the same render keys
+    for x, y, metric in zip(a.score, b.score, a.metric):
+        assert x == pytest.approx(y, rel=1e-6, abs=1e-9), metric
