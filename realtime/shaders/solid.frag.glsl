@@ -30,7 +30,10 @@ void main() {
     float sun_factor = visible * (under ? caustic : 1.0);
     vec3 albedo = albedo_at(v_material, v_uv);
     out_colour = vec4(phong(v_material, albedo, p, n, eye, sun_factor), 1.0);
-    out_aux = vec4(caustic, under ? 1.0 : 0.0, visible, 1.0);
+    // The shadow buffer is sun visibility as the reference defines it: a face turned away
+    // from the sun sees none of it, whatever the shadow map says.
+    float facing_visible = dot(n, sun_dir) > 0.0 ? visible : 0.0;
+    out_aux = vec4(caustic, under ? 1.0 : 0.0, facing_visible, 1.0);
     out_position = vec4(p, 1.0);
     out_normal = vec4(n, 1.0);
 }

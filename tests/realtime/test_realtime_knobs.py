@@ -157,3 +157,17 @@ def test_murk_and_beer_lambert_use_the_true_depth_below_the_surface(rendered):
     depth = ((hit - p) @ forward)[mask]
     d = np.clip(depth / rt.murk_depth, 0.0, 1.0) ** rt.murk_power
     assert np.max(np.abs(seed["absorption"][mask, 0] - (1.0 - d))) < 2e-3
+
+
+def test_faces_turned_away_from_the_sun_see_no_sun(rendered):
+    # The ocean's low sun shines from -z: the inner face of the north wall (normal +z) is turned
+    # away from it, so its visibility is 0 as in the reference, whatever the shadow map says.
+    # Raised walls show that face above the water, where the buffers see the wall itself.
+    buffers, _ = rendered("ocean", 64, overrides={"pool.rim": 6.0})
+    solid = buffers["solid_mask"] > 0.5
+    sun = np.asarray(load_scene("ocean").sun.direction)
+    away = solid & (buffers["normal"] @ sun < -0.05) & (buffers["water_mask"] < 0.5)
+    facing = solid & (buffers["normal"] @ sun > 0.05) & (buffers["water_mask"] < 0.5)
+    assert away.sum() > 50
+    assert np.all(buffers["shadows"][away] == 0.0)
+    assert np.all(buffers["shadows"][facing] == 1.0)
