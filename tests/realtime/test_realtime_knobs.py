@@ -171,3 +171,13 @@ def test_faces_turned_away_from_the_sun_see_no_sun(rendered):
     assert away.sum() > 50
     assert np.all(buffers["shadows"][away] == 0.0)
     assert np.all(buffers["shadows"][facing] == 1.0)
+
+
+def test_caustic_factor_is_gated_by_the_shadow_map(rendered):
+    buffers, _ = rendered("pool", 96)
+    under = buffers["caustic_mask"] > 0.5
+    shadowed = under & (buffers["shadows"] == 0.0)
+    lit = under & (buffers["shadows"] == 1.0)
+    assert shadowed.sum() > 20 and lit.sum() > 1000
+    assert np.all(buffers["caustics"][shadowed] == 0.0)
+    assert buffers["caustics"][lit].mean() > 0.5
