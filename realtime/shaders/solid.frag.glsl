@@ -35,7 +35,7 @@ void main() {
     float facing_visible = dot(n, sun_dir) > 0.0 ? visible : 0.0;
     // The caustic buffer is the factor the shading uses: gated by the shadow map, so that it
     // compares with the light-traced irradiance, which the sphere and the pole shadow too.
-    out_aux = vec4(caustic * visible, under ? 1.0 : 0.0, facing_visible, 1.0);
+    out_aux = vec4(caustic * facing_visible, under ? 1.0 : 0.0, facing_visible, 1.0);
     out_position = vec4(p, 1.0);
     out_normal = vec4(n, 1.0);
 }
