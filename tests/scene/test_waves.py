@@ -1,7 +1,7 @@
 """The analytic wave gradients equal finite differences of the heights."""
 
 import numpy as np
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from scene.model import Water, Wave
@@ -47,6 +47,10 @@ def assert_gradient_matches(wave_list, x, z, t, h=1e-6):
 @given(st.lists(waves(), min_size=1, max_size=4),
        st.floats(-10, 10, **finite), st.floats(-10, 10, **finite), st.floats(0, 20, **finite))
 def test_gradient_equals_central_differences(wave_list, x, z, t):
+    # At a circular wave's centre |p - c| has a cone's tip, where no derivative exists; points
+    # near it have their own test with a step scaled to the distance.
+    assume(all(np.hypot(x - w.center[0], z - w.center[1]) > 1e-3
+               for w in wave_list if w.kind == "circular"))
     assert_gradient_matches(wave_list, np.array([x]), np.array([z]), t)
 
 
