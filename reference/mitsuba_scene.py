@@ -10,7 +10,8 @@ Three flavours share one geometry:
   alone (the validation).
 - ``solids``: the receivers only (no water, no emitters), for straight rays that ignore water.
 - ``tracer``: the water and all receivers merged into one mesh (for the light tracer, whose
-  rays then meet two shapes instead of one per part).
+  rays then meet two shapes instead of one per part), plus the tracer's own queries: a grid
+  walk over the water mesh (``reference.heightfield``) and a scene of the receivers alone.
 
 The water is a heightfield mesh from ``scene.geometry.water_mesh`` with the analytic normals,
 a ``dielectric`` (ext_ior 1, int_ior = water.ior) whose interior is a ``homogeneous`` medium
@@ -45,6 +46,8 @@ class Handles:
     parts: dict[str, object] = field(default_factory=dict)
     receivers: object | None = None  # tracer flavour: all parts in one mesh
     face_part: np.ndarray | None = None  # tracer flavour: part index of each face
+    water_grid: object | None = None  # tracer flavour: reference.heightfield.WaterGrid
+    receiver_scene: object | None = None  # tracer flavour: the receivers alone
 
 
 def make_mesh(mi, name: str, positions, normals, uvs, faces, props):
@@ -154,6 +157,12 @@ def build_scene(scene: Scene, parts: list[Part], flavour: str, *, size, spp: int
         items["integrator"] = {"type": "volpath", "max_depth": int(max_depth), "rr_depth": RR_DEPTH}
         items["sensor"] = sensor_dict(scene, size, spp)
     handles.scene = mi.load_dict(items)
+    if flavour == "tracer":
+        from reference.heightfield import WaterGrid
+
+        handles.water_grid = WaterGrid.build(handles.water)
+        handles.receiver_scene = mi.load_dict({"type": "scene",
+                                               "receivers": handles.receivers})
     return handles
 
 
