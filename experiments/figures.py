@@ -26,7 +26,7 @@ from experiments.metrics import METRICS
 from experiments.results import read_results
 from experiments.tables import summary_table, to_latex, to_markdown
 from scene.errors import UserError
-from scene.images import _atomic, read_json, tonemap
+from scene.images import atomic_write, read_json, tonemap, write_text
 
 CROP_MARGIN = 4  # pixels around the mask's bounding box
 
@@ -45,7 +45,7 @@ def make_figures(out_dir) -> list[Path]:
     written = []
     summary = summary_table(table)
     for name, text in (("summary.md", to_markdown(summary)), ("summary.tex", to_latex(summary))):
-        _atomic(figures_dir / name, lambda tmp, text=text: Path(tmp).write_text(text))
+        write_text(figures_dir / name, text)
         written.append(figures_dir / name)
     for effect in [e for e in EFFECTS if e in set(table.effect)]:
         figure = crops_figure(table, effect, cache_dir)
@@ -73,7 +73,7 @@ def _save(figure, stem: Path) -> list[Path]:
     paths = []
     for suffix in (".pdf", ".png"):
         path = stem.with_suffix(suffix)
-        _atomic(path, lambda tmp, s=suffix: figure.savefig(tmp, format=s[1:], dpi=150,
+        atomic_write(path, lambda tmp, s=suffix: figure.savefig(tmp, format=s[1:], dpi=150,
                                                             bbox_inches="tight"))
         paths.append(path)
     plt.close(figure)

@@ -24,7 +24,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from scene.images import _atomic, read_json, write_json
+from scene.images import atomic_write, read_json, write_json
 
 COLUMNS = ("study", "scene", "effect", "variant", "parameter", "value", "metric", "score",
            "noise_floor", "resolved", "higher_is_better", "realtime_ms", "reference_s",
@@ -73,8 +73,8 @@ def write_results(out_dir, rows: list[dict]) -> pd.DataFrame:
     for column in ("resolved", "higher_is_better"):
         table[column] = table[column].astype("bool")
     out_dir = Path(out_dir)
-    _atomic(out_dir / "results.parquet", lambda tmp: table.to_parquet(tmp, index=False))
-    _atomic(out_dir / "results.csv", lambda tmp: table.to_csv(tmp, index=False))
+    atomic_write(out_dir / "results.parquet", lambda tmp: table.to_parquet(tmp, index=False))
+    atomic_write(out_dir / "results.csv", lambda tmp: table.to_csv(tmp, index=False))
     return table
 
 

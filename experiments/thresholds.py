@@ -31,7 +31,7 @@ import tomli_w
 
 from experiments.metrics import METRICS
 from scene.errors import UserError
-from scene.images import _atomic
+from scene.images import write_text
 
 THRESHOLDS_PATH = Path(__file__).resolve().parent / "thresholds.toml"
 ABSOLUTE_SLACK = 1e-3
@@ -141,5 +141,5 @@ def bless(table: pd.DataFrame, study: str, path=THRESHOLDS_PATH,
                 kind, value = bound_for(row.metric, score, margin)
                 lines.append(f"{row.metric} = {{ {kind} = {float(f'{value:.6g}')!r} }}")
     text = "\n".join(lines) + "\n"
-    _atomic(path, lambda tmp: Path(tmp).write_text(text))
+    write_text(path, text)
     return previous + 1

@@ -34,7 +34,7 @@ from reference.light_tracer import CausticResult
 from reference.mitsuba_scene import Handles
 from reference.parts import Part, TexelGrid
 from scene.model import Scene
-from scene.optics import fresnel_dielectric, reflect, refract
+from scene.optics import beer_lambert, fresnel_dielectric, reflect, refract
 from scene.waves import surface_height
 
 MAX_LANES = 1 << 21  # rays per volpath call
@@ -155,7 +155,7 @@ def pixel_terms(scene: Scene, hybrid: Handles, solids: Handles, parts: list[Part
     dr.eval(first.t, first.shape)
     reached = np.asarray(first.is_valid()) & water
     length = np.where(reached, np.asarray(first.t), 0.0)
-    transmittance = np.exp(-np.asarray(scene.water.absorption)[None, :] * length[:, None])
+    transmittance = beer_lambert(scene.water.absorption, length)
     transmittance = np.where(reached[:, None], transmittance, 0.0)
     att_l, att_noise, bad2 = estimate_radiance(hybrid, refr_rays, hybrid.medium, water, spp,
                                                seed + 1, use_half)

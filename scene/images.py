@@ -30,7 +30,8 @@ def srgb_encode(linear) -> np.ndarray:
     return np.where(x <= 0.0031308, 12.92 * x, 1.055 * x ** (1.0 / 2.4) - 0.055)
 
 
-def _atomic(path: Path, write) -> None:
+def atomic_write(path: Path, write) -> None:
+    """Call ``write(tmp)`` with a temporary file beside ``path``, then rename it to ``path``."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=path.parent)
@@ -62,7 +63,7 @@ def write_exr(path, image) -> None:
         with OpenEXR.File(header, channels) as exr:
             exr.write(tmp)
 
-    _atomic(path, write)
+    atomic_write(path, write)
 
 
 def read_exr(path) -> np.ndarray:
@@ -89,12 +90,15 @@ def write_png(path, linear, exposure: float = DEFAULT_EXPOSURE) -> None:
     if display.ndim == 3 and display.shape[2] == 1:
         display = display[..., 0]
     pixels = np.round(display * 255.0).astype(np.uint8)
-    _atomic(path, lambda tmp: Image.fromarray(pixels).save(tmp, format="PNG"))
+    atomic_write(path, lambda tmp: Image.fromarray(pixels).save(tmp, format="PNG"))
+
+
+def write_text(path, text: str) -> None:
+    atomic_write(path, lambda tmp: Path(tmp).write_text(text))
 
 
 def write_json(path, data) -> None:
-    text = json.dumps(data, indent=2, sort_keys=True, default=str)
-    _atomic(path, lambda tmp: Path(tmp).write_text(text + "\n"))
+    write_text(path, json.dumps(data, indent=2, sort_keys=True, default=str) + "\n")
 
 
 def read_json(path) -> dict:
