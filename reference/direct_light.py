@@ -3,9 +3,10 @@
 Each part's texel grid is rasterised in its own (u, v) space: a texel centre inside a triangle
 gets the barycentric position and (shading) normal of that point. Its direct irradiance,
 relative to the sun's, is the mean over ``rays`` directions sampled uniformly on the sun's
-disk of max(0, n . omega) * V, where V is a shadow ray against
-the full scene *with* the water: the dielectric surface blocks it, so points under water get
-nothing here (their sunlight comes from the light tracer), and no sun path is counted twice.
+disk of max(0, n . omega) * V, over the disk's mean cosine (``scene.optics``), where V is a
+shadow ray against the full scene *with* the water: the dielectric surface blocks it, so points
+under water get nothing here (their sunlight comes from the light tracer), and no sun path is
+counted twice.
 Example::
 
     rel = direct_irradiance(scene, tracer, part, grid, rays=4)     # (h, w) E_direct / E_sun
@@ -22,6 +23,7 @@ import numpy as np
 from reference.mitsuba_scene import Handles
 from reference.parts import Part, TexelGrid
 from scene.model import Scene
+from scene.optics import sun_disk_mean_cosine
 
 
 def texel_surface(part: Part, grid: TexelGrid, jitter: np.ndarray | None = None):
@@ -71,27 +73,36 @@ def texel_surface(part: Part, grid: TexelGrid, jitter: np.ndarray | None = None)
 def direct_irradiance(scene: Scene, tracer: Handles, part: Part, grid: TexelGrid, *,
                       rays: int = 4, seed: int = 0) -> np.ndarray:
     """E_direct / E_sun (h, w) on the part's texels (0 off the part)."""
+    return direct_irradiance_halves(scene, tracer, part, grid, rays=rays, seed=seed,
+                                    halves=1)[0]
+
+
+def direct_irradiance_halves(scene: Scene, tracer: Handles, part: Part, grid: TexelGrid, *,
+                             rays: int, seed: int, halves: int = 2) -> list[np.ndarray]:
+    """``halves`` independent estimates of E_direct / E_sun (h, w), ``rays`` each."""
     sun = np.asarray(scene.sun.direction, np.float64)
     frame = mi.Frame3f(mi.Vector3f(*[float(c) for c in sun]))
     cos_cut = float(math.cos(scene.sun.angular_radius))
     sampler = mi.load_dict({"type": "independent"})
-    total = np.zeros((grid.height, grid.width))
+    totals = [np.zeros((grid.height, grid.width)) for _ in range(halves)]
     position, normal, geo, covered = texel_surface(part, grid)
     flat = covered.ravel()
     if not flat.any():
-        return total
+        return totals
     p, n, g = (a.reshape(-1, 3)[flat] for a in (position, normal, geo))
     offset = p + g * (1e-4 * (1.0 + np.abs(p).max(-1, keepdims=True)))
     origin = mi.Point3f(*[mi.Float(offset[:, i].astype(np.float32)) for i in range(3)])
-    for k in range(rays):
-        sampler.seed(dr.opaque(mi.UInt32, (seed * 613 + k * 31 + 1) % 2**32), len(p))
-        omega = frame.to_world(mi.warp.square_to_uniform_cone(sampler.next_2d(), cos_cut))
-        dr.eval(omega)
-        om = np.stack([np.asarray(omega.x), np.asarray(omega.y), np.asarray(omega.z)], -1)
-        cos = np.sum(n * om, -1)
-        lit = (cos > 0.0) & (np.sum(g * om, -1) > 0.0)
-        blocked = np.asarray(tracer.scene.ray_test(mi.Ray3f(origin, omega), mi.Bool(lit)))
-        value = np.zeros(flat.shape)
-        value[flat] = np.where(lit & ~blocked, cos, 0.0)
-        total += value.reshape(total.shape)
-    return total / rays
+    for half, total in enumerate(totals):
+        for k in range(rays):
+            key = ((seed * halves + half) * 613 + k * 31 + 1) % 2**32
+            sampler.seed(dr.opaque(mi.UInt32, key), len(p))
+            omega = frame.to_world(mi.warp.square_to_uniform_cone(sampler.next_2d(), cos_cut))
+            dr.eval(omega)
+            om = np.stack([np.asarray(omega.x), np.asarray(omega.y), np.asarray(omega.z)], -1)
+            cos = np.sum(n * om, -1)
+            lit = (cos > 0.0) & (np.sum(g * om, -1) > 0.0)
+            blocked = np.asarray(tracer.scene.ray_test(mi.Ray3f(origin, omega), mi.Bool(lit)))
+            value = np.zeros(flat.shape)
+            value[flat] = np.where(lit & ~blocked, cos, 0.0)
+            total += value.reshape(total.shape)
+    return [t / (rays * sun_disk_mean_cosine(scene.sun.angular_radius)) for t in totals]

@@ -13,10 +13,15 @@ only hit between those heights. A sun ray crosses the thin wave band in a handfu
 where a BVH query of a 2 M triangle mesh costs far more.
 
 The result is Mitsuba's preliminary-intersection data: distance, face index and the
-barycentrics (b1, b2) of the face's second and third vertex. Example::
+barycentrics (b1, b2) of the face's second and third vertex. ``locate`` gives the same data for
+the point of the mesh above (x, z), and ``slope`` is the steepest face's |grad h| (rise over
+run): a ray that leaves the surface more steeply than that, up or down, cannot meet it again
+(the height along the ray changes faster than the surface can follow), so the tracer skips its
+walk. Example::
 
     grid = WaterGrid.build(handles.water)             # done by build_scene(..., "tracer")
     t, face, bary, hit = grid.intersect(ray, active)
+    face, bary, point, normal = grid.locate(x, z, active)
 """
 
 from __future__ import annotations
@@ -43,6 +48,7 @@ class WaterGrid:
     blocks: int  # blocks per side
     reach: float  # horizontal reach (m) the local band map covers around a block
     band: mi.Float  # per block: min and max height within ``reach`` of it
+    slope: float  # max |grad h| over the faces, rounded up
 
     @classmethod
     def build(cls, water_mesh) -> WaterGrid:
@@ -66,11 +72,48 @@ class WaterGrid:
         cell = ((hi[0] - lo[0]) / res, (hi[2] - lo[2]) / res)
         block = max(1, res // MAP_BLOCKS)
         band, reach = _band_map(quads[:, :4].reshape(res, res, 4), block, min(cell) * block)
+        faces = np.asarray(params["faces"], np.int64).reshape(-1, 3)
+        tri = pos[faces]
+        normal = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+        rise = np.hypot(normal[:, 0], normal[:, 2]) / np.maximum(np.abs(normal[:, 1]), 1e-30)
         return cls(res, (float(lo[0]), float(lo[1] - pad), float(lo[2])),
                    (float(hi[0]), float(hi[1] + pad), float(hi[2])),
                    (float(cell[0]), float(cell[1])),
                    mi.Float(quads.astype(np.float32).ravel()), block, band.shape[0], reach,
-                   mi.Float((band + np.array([-pad, pad])).astype(np.float32).ravel()))
+                   mi.Float((band + np.array([-pad, pad])).astype(np.float32).ravel()),
+                   float(rise.max()) * 1.01 + 1e-4)
+
+    def steep(self, d: mi.Vector3f) -> mi.Bool:
+        """Directions that leave any point of the surface for good (steeper than ``slope``)."""
+        return dr.abs(d.y) > self.slope * dr.sqrt(dr.fma(d.x, d.x, d.z * d.z))
+
+    def locate(self, x: mi.Float, z: mi.Float, active: mi.Bool):
+        """(face, (b1, b2), point, geometric normal) of the mesh above (x, z), which must lie
+        in the mesh's (x, z) box: the quad's diagonal b-d splits it into [a, d, b] and
+        [b, d, e]."""
+        res = self.resolution
+        fx = (x - self.lo[0]) / self.cell[0]
+        fz = (z - self.lo[2]) / self.cell[1]
+        col = dr.clip(mi.Int32(dr.floor(fx)), 0, res - 1)
+        row = dr.clip(mi.Int32(dr.floor(fz)), 0, res - 1)
+        fu = dr.clip(fx - mi.Float(col), 0.0, 1.0)
+        fv = dr.clip(fz - mi.Float(row), 0.0, 1.0)
+        quad = mi.UInt32(row * res + col)
+        y = dr.gather(mi.Vector4f, self.quads, quad * 2, active)  # heights of a, b, d, e
+        xz = dr.gather(mi.Vector4f, self.quads, quad * 2 + 1, active)
+        first = fu + fv <= 1.0
+        b1 = dr.select(first, fv, 1.0 - fu)
+        b2 = dr.select(first, fu, fu + fv - 1.0)
+        height = dr.select(first, dr.fma(y.z - y.x, fv, dr.fma(y.y - y.x, fu, y.x)),
+                           dr.fma(y.z - y.y, b1, dr.fma(y.w - y.y, b2, y.y)))
+        du, dv = xz.y - xz.x, xz.w - xz.z
+        # upward normal of the plane through the face: (-dh/du * dv, du * dv, -dh/dv * du)
+        slope_u = dr.select(first, y.y - y.x, y.w - y.z)
+        slope_v = dr.select(first, y.z - y.x, y.w - y.y)
+        normal = dr.normalize(mi.Vector3f(-slope_u * dv, du * dv, -slope_v * du))
+        point = mi.Point3f(dr.fma(du, fu, xz.x), height, dr.fma(dv, fv, xz.z))
+        face = dr.select(first, quad, quad + res * res)
+        return face, mi.Point2f(b1, b2), point, mi.Normal3f(normal)
 
     @dr.syntax
     def intersect(self, ray: mi.Ray3f, active: mi.Bool):

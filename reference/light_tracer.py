@@ -1,27 +1,27 @@
 """Light-traced sun irradiance through the water onto every diffuse receiver (Dr.Jit).
 
-Sun rays are sampled uniformly over the sun's disk (cone of half-angle ``sun.angular_radius``)
-and uniformly over a horizontal rectangle just above the highest wave, covering the pool (with
-a margin for slanted rays); the origins are i.i.d. but issued in spatial order
-(``reference.photon_kernel``), which makes the closest-hit queries coherent. Only rays whose
-first hit is the water surface are kept: everything else is direct sunlight, which
-``reference.direct_light`` handles. Each photon carries the flux
-E_sun * cos(theta_sun) * area / N (RGB). At the water the photon is reflected with the exact
-unpolarized Fresnel probability R and refracted otherwise (up to ``max_bounces`` specular
-interactions, total internal reflection included); inside the water its weight is multiplied by
-exp(-sigma_a t) per segment. At the first diffuse receiver it is accumulated in that receiver's
-texel grid, divided by the surface area of a texel (the uv Jacobian of Mitsuba's mesh
-parametrisation, per face, so spheres are exact too); each photon deposits at most once, so
-the kernel returns (texel, weight) per photon and ``np.bincount`` sums them in float64 (faster
-here than ``dr.scatter_reduce`` atomics on the LLVM back end). Every photon's energy ends in one
-tally: deposited under water, deposited in air, absorbed, escaped (to the sky), truncated.
+Sun directions are sampled uniformly over the sun's disk (cone of half-angle
+``sun.angular_radius``), and each photon is born where that light meets the water surface
+(``reference.photon_kernel``: uniform over the surface's horizontal projection, in spatial
+order, carrying the flux E_sun (omega . n) / n_y * area / N of its piece of surface, zero where
+a shadow ray finds the sun hidden). Sunlight that reaches a receiver without meeting the water
+is direct sunlight, which ``reference.direct_light`` handles. At the water the photon is
+reflected with the exact unpolarized Fresnel probability R and refracted otherwise (up to
+``max_bounces`` specular interactions, total internal reflection included); inside the water its
+weight is multiplied by exp(-sigma_a t) per segment. At the first diffuse receiver it is
+accumulated in that receiver's texel grid, divided by the surface area of a texel (the uv
+Jacobian of Mitsuba's mesh parametrisation, per face, so spheres are exact too); each photon
+deposits at most once, so the kernel returns (texel, weight) per photon and a second kernel
+scatter-adds them (float32 atomics: a texel gets a few thousand deposits, far below float32's
+resolution of 1e-7). Every photon's energy ends in one tally: deposited under water, deposited
+in air, absorbed, escaped (to the sky), truncated.
 
 The water is the same triangle mesh the renders use (``Quality.water_resolution`` quads per
 side, 1024 in ``standard``: four times finer than the real-time grid's default 256), with its
 analytic vertex normals interpolated; the tracer walks its grid (``reference.heightfield``)
 instead of asking Embree, and asks Embree only about the receivers. Where the time goes on two
-cores (2 M photons per batch, ~0.4 s): the symbolic loop's kernel (grid walks, one or two
-receiver queries, Fresnel) ~90 %, the float64 ``np.bincount`` and the transfer ~10 %.
+cores (4 M photons per batch, ~0.37 s): the tracing kernel (births, one receiver query, Fresnel;
+the grid walks are skipped for most rays) ~85 %, the scatter ~9 %, the tallies' sums ~3 %.
 
 Photons alternate between two independent halves (even and odd batches) so that every texel has
 a noise estimate: ``E = (A + B) / 2``, ``sigma(E) ~ |A - B| / 2``. Irradiance is returned relative
@@ -42,9 +42,9 @@ import numpy as np
 
 from reference.mitsuba_scene import Handles
 from reference.parts import Part, TexelGrid
-from reference.photon_kernel import Tables, cell_sample, spatial_starts, trace_batch
+from reference.photon_kernel import Tables, spatial_starts, trace_batch
 from scene.model import Scene
-from scene.waves import surface_height
+from scene.optics import sun_disk_mean_cosine
 
 TALLIES = ("incident", "deposited_water", "deposited_air", "absorbed", "escaped", "truncated")
 
@@ -67,39 +67,24 @@ class CausticResult:
         return np.abs(a - b) / 2.0
 
 
-def emission_rectangle(scene: Scene, grid_n: int = 257) -> tuple[np.ndarray, float]:
-    """(x0, x1, z0, z1) and height y0 of the plane the photons start from."""
-    pool = scene.pool
-    hx, hz = pool.size[0] / 2.0, pool.size[1] / 2.0
-    x, z = np.meshgrid(np.linspace(-hx, hx, grid_n), np.linspace(-hz, hz, grid_n))
-    heights = surface_height(scene.water, x, z)
-    amplitude = sum(w.amplitude for w in scene.water.waves)
-    y0 = max(float(heights.max()), scene.water.level) + 1.05 * amplitude + 1e-3
-    y_low = min(float(heights.min()), scene.water.level) - 1.05 * amplitude
-    d = np.asarray(scene.sun.direction, np.float64)
-    slope = np.hypot(d[0], d[2]) / d[1] + np.tan(scene.sun.angular_radius)
-    margin = (y0 - y_low) * slope + 1e-3
-    return np.array([-hx - margin, hx + margin, -hz - margin, hz + margin]), y0
-
-
 def trace_caustics(scene: Scene, handles: Handles, parts: list[Part],
                    grids: dict[str, TexelGrid], *, photons: int, seed: int = 0,
-                   batch: int = 1 << 21, max_bounces: int = 8) -> CausticResult:
+                   batch: int = 1 << 22, max_bounces: int = 8) -> CausticResult:
     start = time.perf_counter()
     names = [p.name for p in parts]
     sizes = np.array([grids[n].width * grids[n].height for n in names], np.int64)
     offsets = np.concatenate([[0], np.cumsum(sizes)[:-1]]).astype(np.int64)
     total = int(sizes.sum())
-    buffers = [np.zeros((3, total)) for _ in range(2)]
+    buffers = [dr.zeros(mi.Float, 3 * total) for _ in range(2)]
     tallies = {name: np.zeros(3) for name in TALLIES}
 
-    rect, y0 = emission_rectangle(scene)
-    tables = Tables.build(handles, grids, names, rect, y0, _first_reach(scene, y0))
-    area = float((rect[1] - rect[0]) * (rect[3] - rect[2]))
+    tables = Tables.build(handles, grids, names, scene.sun.direction, scene.sun.angular_radius)
     sun_dir = mi.Vector3f(*[float(c) for c in scene.sun.direction])
     frame = mi.Frame3f(sun_dir)
     cos_cut = float(np.cos(scene.sun.angular_radius))
-    e_sun = mi.Color3f(*[float(c) for c in scene.sun.irradiance])
+    # E_sun is the disk's perpendicular irradiance: a uniform-radiance disk sampled uniformly
+    e_sun = mi.Color3f(*[float(c) / sun_disk_mean_cosine(scene.sun.angular_radius)
+                         for c in scene.sun.irradiance])
     sigma = mi.Color3f(*[float(c) for c in scene.water.absorption])
     ior = float(scene.water.ior)
     n_batches = max(2, int(np.ceil(photons / batch)))
@@ -114,11 +99,7 @@ def trace_caustics(scene: Scene, handles: Handles, parts: list[Part],
         sampler.seed(dr.opaque(mi.UInt32, (seed * 1_000_003 + k) % 2**32), per_batch)
         local = mi.warp.square_to_uniform_cone(sampler.next_2d(), cos_cut)
         omega = frame.to_world(local)
-        s = cell_sample(cells, sampler.next_2d())
-        origin = mi.Point3f(rect[0] + s.x * (rect[1] - rect[0]), y0,
-                            rect[2] + s.y * (rect[3] - rect[2]))
-        weight = e_sun * (omega.y * area / per_half)
-        out = trace_batch(sampler, mi.Ray3f(origin, -omega), weight, cells, tables,
+        out = trace_batch(sampler, omega, cells, tables, e_sun * (tables.area / per_half),
                           sigma, ior, max_bounces)
         _accumulate(out, buffers[k % 2], tallies)
     seconds = time.perf_counter() - start
@@ -126,7 +107,7 @@ def trace_caustics(scene: Scene, handles: Handles, parts: list[Part],
                          1.0)
     halves = []
     for b in buffers:
-        flat = b.T / ratio_rgb
+        flat = np.asarray(b, np.float64).reshape(3, total).T / ratio_rgb
         maps = {}
         for i, name in enumerate(names):
             g = grids[name]
@@ -138,24 +119,16 @@ def trace_caustics(scene: Scene, handles: Handles, parts: list[Part],
                          per_batch * n_batches, seconds)
 
 
-def _first_reach(scene: Scene, y0: float) -> float:
-    """Farthest sideways (m) a sun photon moves from y0 down to the lowest wave."""
-    d = np.asarray(scene.sun.direction, np.float64)
-    slope = np.hypot(d[0], d[2]) / d[1] + np.tan(scene.sun.angular_radius)
-    amplitude = sum(w.amplitude for w in scene.water.waves)
-    return float((y0 - scene.water.level + 1.05 * amplitude + 1e-3) * slope * 1.01 + 1e-3)
-
-
-def _accumulate(out, buffer: np.ndarray, tallies: dict[str, np.ndarray]) -> None:
-    """Add one batch's deposits to the texel buffer (float64) and its flux to the tallies."""
+def _accumulate(out, buffer, tallies: dict[str, np.ndarray]) -> None:
+    """Add one batch's deposits to the texel buffer and its flux to the tallies."""
     *fluxes, dep_index, dep_value = out
+    total = dr.width(buffer) // 3
     dr.eval(*fluxes, dep_index, dep_value)  # one kernel (each reduction would run its own)
-    sums = [dr.sum(c) for tally in fluxes for c in (tally.x, tally.y, tally.z)]
-    dr.eval(*sums)
-    index = np.asarray(dep_index).astype(np.intp)
+    deposit = dr.max(dep_value) > 0.0
     for channel, values in enumerate((dep_value.x, dep_value.y, dep_value.z)):
-        buffer[channel] += np.bincount(index, np.asarray(values, np.float64),
-                                       minlength=buffer.shape[1])
+        dr.scatter_reduce(dr.ReduceOp.Add, buffer, values, dep_index + channel * total, deposit)
+    sums = [dr.sum(c) for tally in fluxes for c in (tally.x, tally.y, tally.z)]
+    dr.eval(buffer, *sums)
     flat = np.array([s[0] for s in sums], np.float64).reshape(len(TALLIES), 3)
     for name, value in zip(TALLIES, flat):
         tallies[name] += value

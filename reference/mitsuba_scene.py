@@ -4,10 +4,10 @@ Three flavours share one geometry:
 - ``hybrid``: receivers are ``diffuse`` with their pattern as a bitmap and an ``area`` emitter of
   radiance albedo/pi * E, E all the sunlight that reaches them first (direct, and light-traced
   through or off the water); the sun itself is no emitter, so no sun path is counted twice;
-  the constant sky is a ``constant`` emitter.
+  the constant sky is a ``constant`` emitter; ``reference.water_path`` renders it.
 - ``plain``: the same without the caustic emitters, with an intersectable sun: a far sphere of
-  the scene's angular radius and radiance E_sun / (pi sin^2 alpha), for Mitsuba's ``volpath``
-  alone (the validation).
+  the scene's angular radius and radiance E_sun / (pi sin^2 alpha) (plus the sky it hides),
+  for Mitsuba's ``volpath`` alone (the validation).
 - ``solids``: the receivers only (no water, no emitters), for straight rays that ignore water.
 - ``tracer``: the water and all receivers merged into one mesh (for the light tracer, whose
   rays then meet two shapes instead of one per part), plus the tracer's own queries: a grid
@@ -31,9 +31,10 @@ import numpy as np
 from reference.parts import Part
 from scene.geometry import water_mesh
 from scene.model import Scene
+from scene.optics import sun_disk_radiance
 
 SUN_DISTANCE = 5000.0  # m, the plain render's sun sphere
-RR_DEPTH = 6  # volpath starts (unbiased) Russian roulette after this many bounces
+RR_DEPTH = 6  # paths start (unbiased) Russian roulette after this many bounces
 
 
 @dataclass
@@ -79,7 +80,8 @@ def sensor_dict(scene: Scene, size: tuple[int, int], spp: int) -> dict:
                                                    target=list(cam.target), up=list(cam.up)),
         "film": {"type": "hdrfilm", "width": int(size[0]), "height": int(size[1]),
                  "rfilter": {"type": "box"}, "pixel_format": "rgb"},
-        "sampler": {"type": "independent", "sample_count": int(spp)},
+        # stratified over each pixel and, dimension by dimension, over the path's choices
+        "sampler": {"type": "multijitter", "sample_count": int(spp)},
     }
 
 
@@ -194,11 +196,14 @@ def part_area(part: Part) -> float:
 
 
 def sun_dict(scene: Scene, weight: float) -> dict:
-    """The plain render's sun: a far sphere of the sun's angular radius."""
+    """The plain render's sun: a far sphere of the sun's angular radius. The sphere hides the
+    sky behind it, which the hybrid's sky (constant in every direction) does not, so its
+    radiance carries the sky's too: both renders then see the same sky and the same sun."""
     sun = scene.sun
     direction = np.asarray(sun.direction, np.float64)
     alpha = sun.angular_radius
-    radiance = [e / (math.pi * math.sin(alpha) ** 2) for e in sun.irradiance]
+    radiance = [float(e) for e in sun_disk_radiance(sun.irradiance, alpha)
+                + np.asarray(scene.sky.radiance, np.float64)]
     return {"type": "sphere", "center": list(direction * SUN_DISTANCE),
             "radius": SUN_DISTANCE * math.sin(alpha),
             "emitter": {"type": "area", "sampling_weight": weight,

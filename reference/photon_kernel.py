@@ -1,23 +1,29 @@
-"""The light tracer's wavefront kernel: photon origins in spatial order, and the symbolic loop.
+"""The light tracer's wavefront kernel: photons born on the water surface, in spatial order.
 
-Origins: the emission rectangle is cut into ``CELLS`` x ``CELLS`` cells visited in Morton
-order; a batch draws its per-cell photon counts from a multinomial (uniform cell
-probabilities) and places each photon uniformly inside its cell. That is exactly the law of
-the same number of i.i.d. uniform points (only their order differs), but neighbouring lanes now
-start next to each other and read the same triangles and BVH nodes (Embree's closest-hit
-queries on the 2 M triangle water mesh ran ~2.7x faster in this order than in random order).
+Births: the sun's parallel light (directions uniform over its disk) meets the water surface;
+instead of shooting rays from a plane above and walking down to the surface, each photon is
+placed directly on it, uniformly over the surface's horizontal projection (the rectangle of
+the water grid), and carries the flux that falls on its piece of surface: E_sun (omega . n) /
+n_y times the rectangle's area over the photon count, n the face's geometric normal (a face
+turned away from the sun gets none). That is the same law as the plane above the surface,
+wherever the sun reaches the point; whether it does is checked with a shadow ray towards the
+sun: against the receivers (the rim, the ball, the pole; skipped in cells of the rectangle
+that no receiver can shadow) and against the water itself (skipped when the sun is steeper
+than every face, so no wave can shadow another). Points are drawn per cell of a ``CELLS`` x
+``CELLS`` grid visited in Morton order (counts from the multinomial, so again exactly the law
+of i.i.d. uniform points, only their order differs): neighbouring lanes read the same
+triangles and BVH nodes.
 
-Intersections: the water through ``reference.heightfield`` (a walk over its grid of quads),
-the receivers through Embree on a scene of the receivers alone, clipped to the water hit; a
-first segment (emission plane to water) skips the receiver query where no receiver face comes
-within its reach. The few attributes a photon needs are computed with Mitsuba's formulas: on
-the water the barycentric position, the geometric normal and the interpolated (analytic)
-vertex normal; on a receiver its part, texture coordinates and texel-per-area factor,
-tabulated per face (a mesh's dp/du x dp/dv is constant over a face). Example::
+After the surface: the water through ``reference.heightfield`` (a walk over its grid of quads,
+skipped for rays that leave the surface more steeply than its steepest face), the receivers
+through Embree on a scene of the receivers alone, clipped to the water hit. A photon needs few
+attributes, computed with Mitsuba's formulas: on the water the barycentric position, the
+geometric normal and the interpolated (analytic) vertex normal; on a receiver its part, texture
+coordinates and texel-per-area factor, tabulated per face. Example::
 
-    tables = Tables.build(handles, grids, names, rect, y0, reach)
+    tables = Tables.build(handles, grids, names, sun_direction, sun_radius)
     cells = spatial_starts(rng, per_batch)           # (cell x, cell y) per photon
-    out = trace_batch(sampler, ray, weight, cells, tables, sigma, ior, max_bounces)
+    out = trace_batch(sampler, omega, e_sun, cells, tables, sigma, ior, max_bounces, scale)
 """
 
 from __future__ import annotations
@@ -28,9 +34,10 @@ import drjit as dr  # imported after reference.variant.activate() (it sets DRJIT
 import mitsuba as mi
 import numpy as np
 
+from reference.dielectric import interface
 from reference.heightfield import WaterGrid
 
-CELLS = 256  # emission cells per side (power of two, for the Morton order)
+CELLS = 256  # birth cells per side (power of two, for the Morton order)
 
 
 def _morton_table(n: int) -> tuple[np.ndarray, np.ndarray]:
@@ -75,13 +82,17 @@ class Tables:
     offsets: mi.UInt32
     widths: mi.UInt32
     heights: mi.UInt32
-    clear: mi.Bool  # per emission cell: no receiver within reach of a first segment
+    clear: mi.Bool  # per birth cell: no receiver can stand between it and the sun
+    area: float  # m^2, the horizontal rectangle photons are born over
+
+    @property
+    def rect(self) -> tuple[float, float, float, float]:
+        g = self.grid
+        return g.lo[0], g.hi[0], g.lo[2], g.hi[2]
 
     @classmethod
-    def build(cls, handles, grids, names, rect, y0: float, reach: float) -> Tables:
-        """The tables of a ``tracer`` flavour scene and the receivers' texel grids; ``rect``,
-        ``y0`` are the emission rectangle and height, ``reach`` the farthest a photon moves
-        sideways before it meets the water."""
+    def build(cls, handles, grids, names, sun_direction, sun_radius: float) -> Tables:
+        """The tables of a ``tracer`` flavour scene and the receivers' texel grids."""
         water = mi.traverse(handles.water)
         recv = mi.traverse(handles.receivers)
         faces = np.asarray(recv["faces"], np.int64).reshape(-1, 3)
@@ -99,25 +110,41 @@ class Tables:
         jacobian = np.where(det > 0, area3 / np.maximum(det, 1e-30), 0.0)
         scale = (widths * heights)[part] / np.maximum(jacobian, 1e-6)
         face_uv = np.concatenate([uv[:, 0], d1, d2], -1)
+        grid = handles.water_grid
+        rect = (grid.lo[0], grid.hi[0], grid.lo[2], grid.hi[2])
         return cls(
-            handles.water_grid, handles.receiver_scene,
-            water["faces"], water["vertex_positions"], water["vertex_normals"],
+            grid, handles.receiver_scene, water["faces"], water["vertex_positions"],
+            water["vertex_normals"],
             mi.UInt32(part.astype(np.uint32)), mi.Float(face_uv.astype(np.float32).ravel()),
             mi.Float(scale.astype(np.float32)), mi.UInt32(offsets.astype(np.uint32)),
             mi.UInt32(widths.astype(np.uint32)), mi.UInt32(heights.astype(np.uint32)),
-            mi.Bool(_clear_cells(pos, rect, y0, handles.water_grid.lo[1], reach)))
+            mi.Bool(_sunlit_cells(pos, rect, grid.lo[1], np.asarray(sun_direction, float),
+                                  sun_radius)),
+            float((rect[1] - rect[0]) * (rect[3] - rect[2])))
 
 
-def _clear_cells(tri: np.ndarray, rect, y0: float, y_low: float, reach: float) -> np.ndarray:
-    """Per emission cell (index z * CELLS + x): True where its photons cannot meet a receiver
-    before the water, as no receiver face's box reaches heights [y_low, y0] within ``reach``."""
+def _sunlit_cells(tri: np.ndarray, rect, y_low: float, sun: np.ndarray,
+                  radius: float) -> np.ndarray:
+    """Per birth cell (index z * CELLS + x): True where no receiver face can lie between a
+    water point of the cell (height >= y_low) and the sun's disk. A face shadows the points
+    below it displaced away from the sun, by up to (its height - y_low) times tan(zenith)
+    (+ the disk's spread); its box so displaced, and widened by a cell, marks the cells."""
+    sun = sun / np.linalg.norm(sun)
     size = np.array([rect[1] - rect[0], rect[3] - rect[2]]) / CELLS
-    near = (tri[:, :, 1].min(1) <= y0) & (tri[:, :, 1].max(1) >= y_low)
-    lo = tri[near][:, :, [0, 2]].min(1) - reach - np.array([rect[0], rect[2]])
-    hi = tri[near][:, :, [0, 2]].max(1) + reach - np.array([rect[0], rect[2]])
+    above = tri[:, :, 1].max(1) > y_low
+    tri = tri[above]
+    rise = np.maximum(tri[:, :, 1] - y_low, 0.0)  # (faces, 3)
+    shift = -rise[..., None] * (sun[[0, 2]] / sun[1])  # where each vertex's shadow falls
+    zenith = np.arccos(np.clip(sun[1], -1.0, 1.0))
+    spread = rise.max(1) * (np.tan(min(zenith + radius, 1.5)) - np.tan(zenith)
+                            + np.tan(zenith) * radius + radius) + size.max()
+    xz = tri[:, :, [0, 2]]
+    lo = np.minimum(xz.min(1), (xz + shift).min(1)) - spread[:, None]
+    hi = np.maximum(xz.max(1), (xz + shift).max(1)) + spread[:, None]
+    origin = np.array([rect[0], rect[2]])
+    first = np.clip(np.floor((lo - origin) / size).astype(np.int64), 0, CELLS)
+    last = np.clip(np.floor((hi - origin) / size).astype(np.int64) + 1, 0, CELLS)
     blocked = np.zeros((CELLS, CELLS), bool)  # [z cell, x cell]
-    first = np.clip(np.floor(lo / size).astype(np.int64) - 1, 0, CELLS)
-    last = np.clip(np.floor(hi / size).astype(np.int64) + 2, 0, CELLS)
     for (x0, z0), (x1, z1) in zip(first, last):
         blocked[z0:z1, x0:x1] = True
     return ~blocked.ravel()
@@ -150,70 +177,82 @@ def _texel(t: Tables, prim, bary, mask):
 
 
 @dr.syntax
-def trace_batch(sampler, ray, weight, cells, tables: Tables, sigma, ior, max_bounces):
+def births(sampler, omega, cells, tables: Tables, flux: mi.Color3f):
+    """Photons on the water surface: (face, barycentrics, point, geometric normal, weight);
+    weight 0 where the sun does not reach the point. ``flux`` is E_sun times the rectangle's
+    area per photon (RGB)."""
+    s = cell_sample(cells, sampler.next_2d())
+    x0, x1, z0, z1 = tables.rect
+    face, bary, point, geo = tables.grid.locate(dr.fma(s.x, x1 - x0, x0),
+                                                dr.fma(s.y, z1 - z0, z0), mi.Bool(True))
+    cos_sun = dr.dot(omega, geo)
+    lit = cos_sun > 0.0
+    towards_sun = mi.Interaction3f(0.0, 0.0, mi.Color0f(), point, geo).spawn_ray(omega)
+    clear = dr.gather(mi.Bool, tables.clear, (cells >> 16) * CELLS + (cells & 0xFFFF))
+    # (symbolic conditionals: a packet of lanes that needs no shadow ray skips the code)
+    near_receiver = lit & ~clear
+    if near_receiver:
+        lit &= ~tables.receiver_scene.ray_test(towards_sun, near_receiver)
+    waves_may_shadow = lit & ~tables.grid.steep(omega)
+    if waves_may_shadow:
+        lit &= ~tables.grid.intersect(towards_sun, waves_may_shadow)[3]
+    return face, bary, point, geo, dr.select(lit, flux * (cos_sun / geo.y), 0.0)
+
+
+@dr.syntax
+def trace_batch(sampler, omega, cells, tables: Tables, flux, sigma, ior, max_bounces):
     """One wavefront of photons in a single symbolic loop. Returns the device arrays
     (incident, deposited under water, deposited in air, absorbed, escaped, truncated, texel
     index, deposited value); a photon that deposits nothing has value 0."""
+    face, bary, point, geo, weight = births(sampler, omega, cells, tables, flux)
     n = dr.width(weight)
-    active = mi.Bool(True)
+    active = dr.max(weight) > 0.0
+    incident = mi.Color3f(weight)
+    shading = _water_hit(tables, face, bary, active)[2]
+    d = mi.Vector3f(-omega)
     inside = mi.Bool(False)
     depth = mi.UInt32(0)
-    incident = dr.zeros(mi.Color3f, n)
     absorbed = dr.zeros(mi.Color3f, n)
     escaped = dr.zeros(mi.Color3f, n)
     dep_water = dr.zeros(mi.Color3f, n)
     dep_air = dr.zeros(mi.Color3f, n)
     dep_value = dr.zeros(mi.Color3f, n)
     dep_index = dr.zeros(mi.UInt32, n)
-    clear = dr.gather(mi.Bool, tables.clear, (cells >> 16) * CELLS + (cells & 0xFFFF))
     while active:
-        t_water, face, bary, hit_water = tables.grid.intersect(ray, active)
+        # at a water vertex: reflect with probability F, else refract (exact Fresnel)
+        face_op = interface(d, shading, ior)
+        reflect = sampler.next_1d(active) < face_op.fresnel
+        d = dr.select(reflect, face_op.reflected, face_op.refracted)
+        inside = dr.select(active, dr.dot(d, geo) < 0.0, inside)
+        ray = mi.Interaction3f(0.0, 0.0, mi.Color0f(), point, geo).spawn_ray(d)
+        # to the next hit: the water (unless the ray leaves it for good), or a receiver
+        t_water = mi.Float(dr.inf)
+        hit_water = mi.Bool(False)
+        walk = active & ~tables.grid.steep(d)
+        if walk:
+            t_water, face, bary, hit_water = tables.grid.intersect(ray, walk)
         probe = mi.Ray3f(ray)
         probe.maxt = dr.select(hit_water, t_water, ray.maxt)
-        probe_mask = active & ~(clear & (depth == 0))
-        pr = tables.receiver_scene.ray_intersect_preliminary(probe, False, probe_mask)
+        pr = tables.receiver_scene.ray_intersect_preliminary(probe, False, active)
         receiver = active & pr.is_valid()
         is_water = active & hit_water & ~receiver
         valid = receiver | is_water
         dist = dr.select(receiver, pr.t, t_water)
-        prim = dr.select(receiver, pr.prim_index, face)
-        bary = dr.select(receiver, pr.prim_uv, bary)
-        if depth == 0:
-            active &= is_water
-            incident = dr.select(active, weight, 0.0)
-            receiver &= active
-        seg = dr.select(valid & inside & active, dist, 0.0)
+        seg = dr.select(valid & inside, dist, 0.0)
         transmittance = dr.exp(-sigma * seg)
         absorbed += weight * (1.0 - transmittance)
         weight = weight * transmittance
         escaped += dr.select(active & ~valid, weight, 0.0)
-        _, texel, scale = _texel(tables, prim, bary, receiver)
+        texel, scale = _texel(tables, pr.prim_index, pr.prim_uv, receiver)[1:]
         dep_index = dr.select(receiver, texel, dep_index)
         dep_value = dr.select(receiver, weight * scale, dep_value)
         dep_water += dr.select(receiver & inside, weight, 0.0)
         dep_air += dr.select(receiver & ~inside, weight, 0.0)
         active &= is_water
-        point, geo, shading = _water_hit(tables, prim, bary, active)
-        d = ray.d
-        cos_i = -dr.dot(d, shading)
-        entering = cos_i > 0.0
-        n_f = dr.select(entering, shading, -shading)
-        c = dr.abs(cos_i)
-        ratio = dr.select(entering, 1.0 / ior, ior)
-        sin_t2 = ratio * ratio * (1.0 - c * c)
-        cos_t = dr.safe_sqrt(1.0 - sin_t2)
-        eta = 1.0 / ratio
-        r_s = (c - eta * cos_t) / (c + eta * cos_t)
-        r_p = (eta * c - cos_t) / (eta * c + cos_t)
-        fresnel = dr.select(sin_t2 >= 1.0, 1.0, 0.5 * (r_s * r_s + r_p * r_p))
-        reflect = sampler.next_1d(active) < fresnel
-        new_d = dr.select(reflect, d + 2.0 * c * n_f, ratio * d + (ratio * c - cos_t) * n_f)
-        new_d = dr.normalize(new_d)
-        inside = dr.select(active, dr.dot(new_d, geo) < 0.0, inside)
-        hit = mi.Interaction3f(dist, ray.time, ray.wavelengths, point, geo)
-        ray = dr.select(active, hit.spawn_ray(new_d), ray)
+        if active:
+            point, geo, shading = _water_hit(tables, face, bary, active)
         depth += 1
-        if depth > max_bounces:
+        if depth >= max_bounces:
             active = mi.Bool(False)
     truncated = dr.select(active, weight, 0.0)
     return incident, dep_water, dep_air, absorbed, escaped, truncated, dep_index, dep_value

@@ -25,7 +25,7 @@ class Quality:
     caustic_texels_per_metre: float
     albedo_texels_per_metre: float
     shadow_rays: int  # per pixel, over the sun's disk
-    max_depth: int  # volpath path length
+    max_depth: int  # path length of the view and of the terms' paths
     max_bounces: int = 8  # specular interactions of a photon
     max_texture_side: int = 2048
 
@@ -37,7 +37,7 @@ PRESETS = {
     "preview": Quality("preview", spp=16, term_spp=16, photons=1 << 22, water_resolution=256,
                        caustic_texels_per_metre=16.0, albedo_texels_per_metre=64.0,
                        shadow_rays=4, max_depth=16),
-    "standard": Quality("standard", spp=128, term_spp=32, photons=1 << 25,
+    "standard": Quality("standard", spp=128, term_spp=32, photons=1 << 26,
                         water_resolution=1024, caustic_texels_per_metre=32.0,
                         albedo_texels_per_metre=128.0, shadow_rays=8, max_depth=12),
     "paper": Quality("paper", spp=512, term_spp=256, photons=1 << 28, water_resolution=2048,

@@ -2,11 +2,14 @@
 
 Stages (each timed in ``meta.json``): receiver parts and textures; the light tracer (sun paths
 through or off the water onto every receiver, two independent halves); the direct sunlight on
-every receiver texel (shadow rays against the scene with its water, ``reference.direct_light``);
+every receiver texel (shadow rays against the scene with its water, ``reference.direct_light``,
+two independent halves too);
 the hybrid Mitsuba scene (all first-diffuse-hit sunlight as emission albedo / pi * E, the sky,
 the dielectric water with its absorbing medium; the sun itself is not an emitter there, so no
-sun path is counted twice) rendered by ``volpath`` in two halves of ``spp / 2`` samples, each
-half with its own photon half; the sun's glint (camera -> water mirror -> sun disk); the
+sun path is counted twice) rendered by ``reference.water_path`` (Mitsuba's path tracing with
+both branches at the first water crossing and analytic transmittance) in two halves of
+``spp / 2`` stratified samples, each half with its own photon and shadow-ray half; the sun's
+glint (camera -> water mirror -> sun disk); the
 decomposed terms at pixel centres (``reference.terms``).
 
 Every output ``X.exr`` gets ``X.noise.json`` (RMS standard error of the mean over the output's
@@ -51,9 +54,10 @@ def render_reference(scene: Scene, out_dir, *, size=None, quality="standard", se
     """Render the reference of ``scene`` into ``out_dir``; returns the meta dict."""
     mi = activate(variant)
     from reference import light_tracer, terms
-    from reference.direct_light import direct_irradiance
+    from reference.direct_light import direct_irradiance_halves
     from reference.emission import emission_textures
     from reference.mitsuba_scene import build_scene
+    from reference.water_path import WaterPathIntegrator
 
     q = quality if isinstance(quality, Quality) else preset(quality)
     size = tuple(int(s) for s in (size or scene.camera.resolution))
@@ -70,9 +74,9 @@ def render_reference(scene: Scene, out_dir, *, size=None, quality="standard", se
 
     parts = receiver_parts(scene)
     cgrids = {p.name: TexelGrid.for_part(p, q.caustic_texels_per_metre, q.max_texture_side)
-              for p in parts}
+             for p in parts}
     egrids = {p.name: TexelGrid.for_part(p, q.albedo_texels_per_metre, q.max_texture_side)
-              for p in parts}
+             for p in parts}
     albedos = {p.name: albedo_texture(scene, p, egrids[p.name]) for p in parts
                if has_pattern(scene, p)}
     common = dict(size=size, spp=max(2, q.spp // 2), max_depth=q.max_depth,
@@ -82,12 +86,16 @@ def render_reference(scene: Scene, out_dir, *, size=None, quality="standard", se
     caustics = light_tracer.trace_caustics(scene, tracer, parts, cgrids, photons=q.photons,
                                            seed=seed, max_bounces=q.max_bounces)
     lap("light_tracing")
-    direct = {p.name: direct_irradiance(scene, tracer, p, egrids[p.name], rays=q.shadow_rays,
-                                        seed=seed) for p in parts}
+    # two independent halves of the shadow rays, one per photon half, so that the half
+    # difference of every output holds the direct light's noise too
+    pairs = {p.name: direct_irradiance_halves(scene, tracer, p, egrids[p.name],
+                                              rays=max(1, q.shadow_rays // 2), seed=seed)
+             for p in parts}
+    direct = [{name: pair[k] for name, pair in pairs.items()} for k in range(2)]
     del tracer
     lap("direct_light")
-    emit = [emission_textures(scene, parts, cgrids, egrids, albedos, half, direct)
-            for half in caustics.halves]
+    emit = [emission_textures(scene, parts, cgrids, egrids, albedos, half, direct[k])
+            for k, half in enumerate(caustics.halves)]
     for name in set(emit[0]) | set(emit[1]):  # a part lit in one half only gets both
         shape = (emit[0].get(name) if name in emit[0] else emit[1][name]).shape
         for half in emit:
@@ -101,11 +109,12 @@ def render_reference(scene: Scene, out_dir, *, size=None, quality="standard", se
             params[f"{name}.emitter.radiance.data"] = mi.TensorXf(texture.astype(np.float32))
         params.update()
 
+    view = WaterPathIntegrator(hybrid.water, scene.water, max_depth=q.max_depth)
     lap("hybrid_build")
     halves = []
     for k in range(2):
         use_half(k)
-        image = np.array(mi.render(hybrid.scene, spp=max(1, q.spp // 2),
+        image = np.array(mi.render(hybrid.scene, integrator=view, spp=max(1, q.spp // 2),
                                    seed=2 * seed + k), np.float64)[..., :3]
         halves.append(image)
     lap("view_render")
@@ -113,7 +122,8 @@ def render_reference(scene: Scene, out_dir, *, size=None, quality="standard", se
     lap("glint")
     images = terms.pixel_terms(scene, hybrid, solids, parts, cgrids, caustics, size,
                                spp=q.term_spp,
-                               shadow_rays=q.shadow_rays, seed=seed, use_half=use_half)
+                               shadow_rays=q.shadow_rays, max_depth=q.max_depth, seed=seed,
+                               use_half=use_half)
     lap("decomposed_terms")
     images["final"] = (halves[0] + halves[1]) / 2.0 + glint
     images["final.noise"] = np.abs(halves[0] - halves[1]) / 2.0

@@ -7,10 +7,10 @@ the view's do) is intersected with the full scene (first visible surface: ``posi
 water: ``solid_mask``, ``caustic_mask``, ``caustics``, ``shadows``). On water pixels:
 
 - ``fresnel``: exact unpolarized R(view . normal) from ``scene.optics.fresnel_dielectric``;
-- ``reflection``: radiance along the exact mirror direction (``volpath`` samples, plus the sun's
-  disk radiance where that ray escapes towards it);
+- ``reflection``: radiance along the exact mirror direction (``reference.water_path``
+  samples, plus the sun's disk radiance where that ray escapes towards it);
 - ``refraction``: radiance arriving from below along the exact Snell direction, *before*
-  absorption: volpath's attenuated estimate divided by T (below);
+  absorption: the path tracer's attenuated estimate divided by T (below);
 - ``refraction_exiting``: what reaches the camera through the surface per unit (1 - R):
   T * L / eta^2 (the radiance scaling of crossing into the thinner medium);
 - ``absorption``: T = exp(-sigma_a l), l the length of the refracted ray to its first hit.
@@ -33,11 +33,18 @@ import numpy as np
 from reference.light_tracer import CausticResult
 from reference.mitsuba_scene import Handles
 from reference.parts import Part, TexelGrid
+from reference.water_path import WaterPathIntegrator
 from scene.model import Scene
-from scene.optics import beer_lambert, fresnel_dielectric, reflect, refract
+from scene.optics import (
+    beer_lambert,
+    fresnel_dielectric,
+    reflect,
+    refract,
+    sun_disk_radiance,
+)
 from scene.waves import surface_height
 
-MAX_LANES = 1 << 21  # rays per volpath call
+MAX_LANES = 1 << 21  # rays per path-tracing call
 
 
 def to_np(v) -> np.ndarray:
@@ -77,13 +84,14 @@ def shape_index(handles: Handles, names: list[str], si) -> np.ndarray:
     return out
 
 
-def estimate_radiance(handles: Handles, rays, medium, active: np.ndarray, spp: int,
-                      seed: int, use_half=None) -> tuple[np.ndarray, np.ndarray, int]:
-    """Mean radiance (n, 3) of volpath along ``rays`` in two halves; (mean, half diff, bad).
+def estimate_radiance(handles: Handles, integrator: WaterPathIntegrator, rays, in_water: bool,
+                      active: np.ndarray, spp: int, seed: int,
+                      use_half=None) -> tuple[np.ndarray, np.ndarray, int]:
+    """Mean radiance (n, 3) along ``rays`` (starting in the air or in the water) in two
+    halves; (mean, half difference, non-finite samples).
 
     ``use_half(k)`` is called before the samples of half k (it swaps in that half's caustic
     emission, so the half difference holds the photon noise too)."""
-    integrator = handles.scene.integrator()
     sampler = mi.load_dict({"type": "independent"})
     n = len(active)
     halves = [np.zeros((n, 3)), np.zeros((n, 3))]
@@ -102,8 +110,7 @@ def estimate_radiance(handles: Handles, rays, medium, active: np.ndarray, spp: i
                              dr.gather(mi.Vector3f, rays.d, index))
             mask = dr.gather(mi.Bool, mi.Bool(active), index)
             sampler.seed(dr.opaque(mi.UInt32, (seed * 7919 + call * 104729 + 17) % 2**32), n * m)
-            value, _, _ = integrator.sample(handles.scene, sampler, mi.RayDifferential3f(tiled),
-                                            medium, mask)
+            value = integrator.radiance(handles.scene, sampler, tiled, in_water, mask)
             dr.eval(value)  # one kernel for all three channels
             value = to_np(value).reshape(m, n, 3)
             finite = np.isfinite(value).all(-1)
@@ -117,7 +124,8 @@ def estimate_radiance(handles: Handles, rays, medium, active: np.ndarray, spp: i
 
 def pixel_terms(scene: Scene, hybrid: Handles, solids: Handles, parts: list[Part],
                 grids: dict[str, TexelGrid], caustics: CausticResult, size: tuple[int, int],
-                *, spp: int, shadow_rays: int, seed: int, use_half=None) -> dict[str, np.ndarray]:
+                *, spp: int, shadow_rays: int, max_depth: int, seed: int,
+                use_half=None) -> dict[str, np.ndarray]:
     w, h = size
     names = [p.name for p in parts]
     out: dict[str, np.ndarray] = {}
@@ -144,8 +152,10 @@ def pixel_terms(scene: Scene, hybrid: Handles, solids: Handles, parts: list[Part
     refracted, _ = refract(ray_d, safe_n, ior)
 
     refl_rays = si.spawn_ray(vec3(mirror))
-    refl_l, refl_noise, bad1 = estimate_radiance(hybrid, refl_rays, None, water, spp, seed,
-                                                       use_half)
+    paths = WaterPathIntegrator(hybrid.water, scene.water, max_depth=max_depth,
+                                split_first=False)
+    refl_l, refl_noise, bad1 = estimate_radiance(hybrid, paths, refl_rays, False, water, spp,
+                                                 seed, use_half)
     refl_l += water[:, None] * sun_disk(scene, hybrid, refl_rays, mirror)
     out["reflection"] = np.where(water[:, None], refl_l, 0.0)
     noise["reflection"] = refl_noise
@@ -157,7 +167,7 @@ def pixel_terms(scene: Scene, hybrid: Handles, solids: Handles, parts: list[Part
     length = np.where(reached, np.asarray(first.t), 0.0)
     transmittance = beer_lambert(scene.water.absorption, length)
     transmittance = np.where(reached[:, None], transmittance, 0.0)
-    att_l, att_noise, bad2 = estimate_radiance(hybrid, refr_rays, hybrid.medium, water, spp,
+    att_l, att_noise, bad2 = estimate_radiance(hybrid, paths, refr_rays, True, water, spp,
                                                seed + 1, use_half)
     safe_t = np.where(transmittance > 1e-12, transmittance, 1.0)
     out["refraction"] = np.where(transmittance > 1e-12, att_l / safe_t, 0.0)
@@ -203,7 +213,7 @@ def sun_disk(scene: Scene, handles: Handles, rays, directions: np.ndarray) -> np
     sun = np.asarray(scene.sun.direction)
     alpha = scene.sun.angular_radius
     inside = escaped & (directions @ sun >= math.cos(alpha))
-    radiance = np.asarray(scene.sun.irradiance) / (math.pi * math.sin(alpha) ** 2)
+    radiance = sun_disk_radiance(scene.sun.irradiance, alpha)
     return inside[:, None] * radiance[None, :]
 
 
@@ -268,5 +278,5 @@ def glint_image(scene: Scene, hybrid: Handles, size: tuple[int, int], *, spp: in
         total += value.reshape(m, n).sum(0)
         done += m
     alpha = scene.sun.angular_radius
-    radiance = np.asarray(scene.sun.irradiance) / (math.pi * math.sin(alpha) ** 2)
+    radiance = sun_disk_radiance(scene.sun.irradiance, alpha)
     return (total / spp).reshape(h, w, 1) * radiance

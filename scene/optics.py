@@ -77,3 +77,17 @@ def beer_lambert(absorption, length) -> np.ndarray:
     """Transmittance exp(-sigma_a * l) per channel; ``absorption`` (3,) in 1/m, ``length`` in m."""
     length = np.asarray(length, np.float64)[..., None]
     return np.exp(-np.asarray(absorption, np.float64) * length)
+
+
+def sun_disk_radiance(irradiance, angular_radius: float) -> np.ndarray:
+    """Radiance of a sun disk of uniform radiance and half-angle ``angular_radius`` (rad)
+    whose perpendicular irradiance is ``irradiance``: E = L pi sin^2(alpha)."""
+    return np.asarray(irradiance, np.float64) / (np.pi * np.sin(angular_radius) ** 2)
+
+
+def sun_disk_mean_cosine(angular_radius: float) -> float:
+    """Mean cosine to the disk's centre over directions uniform (in solid angle) on the sun's
+    disk, (1 + cos alpha) / 2: a sampler that weights such directions by E_sun cos must divide
+    by it to deliver E_sun at normal incidence (0.27 % at a 6-degree sun, 5e-6 at the real
+    one)."""
+    return 0.5 * (1.0 + float(np.cos(angular_radius)))

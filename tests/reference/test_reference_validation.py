@@ -1,5 +1,5 @@
 """The hybrid reference against Mitsuba's plain volpath (intersectable sun), and the render
-noise falling as 1/sqrt(spp)."""
+noise falling at least as 1/sqrt(spp)."""
 
 from __future__ import annotations
 
@@ -43,4 +43,5 @@ def test_render_noise_falls_as_one_over_sqrt_spp(tmp_path, preview_quality):
         rms[spp] = np.sqrt(np.mean(sigma**2))
         assert meta["noise"]["final"] == pytest.approx(rms[spp], rel=1e-5)
     ratio = rms[8] / rms[32]
-    assert 1.6 < ratio < 2.4, ratio
+    # 2 for independent samples; the view's stratified samples may fall faster (up to 4^0.75)
+    assert 1.6 < ratio < 2.9, ratio
