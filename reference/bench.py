@@ -26,7 +26,8 @@ def photon_throughput(scene: Scene, *, photons: int = 1 << 24, quality: str = "s
              for p in parts}
     tracer = build_scene(scene, parts, "tracer", size=(8, 8), spp=1, max_depth=q.max_depth,
                          water_resolution=q.water_resolution, albedo_textures={})
-    warm = trace_caustics(scene, tracer, parts, grids, photons=1 << 21, seed=seed + 1)
+    # warm-up: compile the kernels and fill the allocator with batches of the timed size
+    warm = trace_caustics(scene, tracer, parts, grids, photons=1 << 23, seed=seed + 1)
     run = trace_caustics(scene, tracer, parts, grids, photons=photons, seed=seed)
     return {"photons": run.photons, "seconds": run.seconds,
             "paths_per_second": run.paths_per_second, "warm_up_seconds": warm.seconds,

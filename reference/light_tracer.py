@@ -124,6 +124,7 @@ def _accumulate(out, buffer, tallies: dict[str, np.ndarray]) -> None:
     *fluxes, dep_index, dep_value = out
     total = dr.width(buffer) // 3
     dr.eval(*fluxes, dep_index, dep_value)  # one kernel (each reduction would run its own)
+    dr.sync_thread()  # waiting here keeps both cores on the kernel (without: often ~1.8x slower)
     deposit = dr.max(dep_value) > 0.0
     for channel, values in enumerate((dep_value.x, dep_value.y, dep_value.z)):
         dr.scatter_reduce(dr.ReduceOp.Add, buffer, values, dep_index + channel * total, deposit)
