@@ -83,6 +83,11 @@ class WaterGrid:
                    mi.Float((band + np.array([-pad, pad])).astype(np.float32).ravel()),
                    float(rise.max()) * 1.01 + 1e-4)
 
+    @property
+    def rect(self) -> tuple[float, float, float, float]:
+        """(x0, x1, z0, z1) of the mesh's horizontal extent."""
+        return self.lo[0], self.hi[0], self.lo[2], self.hi[2]
+
     def steep(self, d: mi.Vector3f) -> mi.Bool:
         """Directions that leave any point of the surface for good (steeper than ``slope``)."""
         return dr.abs(d.y) > self.slope * dr.sqrt(dr.fma(d.x, d.x, d.z * d.z))

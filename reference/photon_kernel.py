@@ -23,7 +23,7 @@ coordinates and texel-per-area factor, tabulated per face. Example::
 
     tables = Tables.build(handles, grids, names, sun_direction, sun_radius)
     cells = spatial_starts(rng, per_batch)           # (cell x, cell y) per photon
-    out = trace_batch(sampler, omega, e_sun, cells, tables, sigma, ior, max_bounces, scale)
+    out = trace_batch(sampler, omega, cells, tables, flux, sigma, ior, max_bounces)
 """
 
 from __future__ import annotations
@@ -83,12 +83,12 @@ class Tables:
     widths: mi.UInt32
     heights: mi.UInt32
     clear: mi.Bool  # per birth cell: no receiver can stand between it and the sun
-    area: float  # m^2, the horizontal rectangle photons are born over
 
     @property
-    def rect(self) -> tuple[float, float, float, float]:
-        g = self.grid
-        return g.lo[0], g.hi[0], g.lo[2], g.hi[2]
+    def area(self) -> float:
+        """m^2, the horizontal rectangle photons are born over (the water grid's)."""
+        x0, x1, z0, z1 = self.grid.rect
+        return (x1 - x0) * (z1 - z0)
 
     @classmethod
     def build(cls, handles, grids, names, sun_direction, sun_radius: float) -> Tables:
@@ -111,16 +111,14 @@ class Tables:
         scale = (widths * heights)[part] / np.maximum(jacobian, 1e-6)
         face_uv = np.concatenate([uv[:, 0], d1, d2], -1)
         grid = handles.water_grid
-        rect = (grid.lo[0], grid.hi[0], grid.lo[2], grid.hi[2])
         return cls(
             grid, handles.receiver_scene, water["faces"], water["vertex_positions"],
             water["vertex_normals"],
             mi.UInt32(part.astype(np.uint32)), mi.Float(face_uv.astype(np.float32).ravel()),
             mi.Float(scale.astype(np.float32)), mi.UInt32(offsets.astype(np.uint32)),
             mi.UInt32(widths.astype(np.uint32)), mi.UInt32(heights.astype(np.uint32)),
-            mi.Bool(_sunlit_cells(pos, rect, grid.lo[1], np.asarray(sun_direction, float),
-                                  sun_radius)),
-            float((rect[1] - rect[0]) * (rect[3] - rect[2])))
+            mi.Bool(_sunlit_cells(pos, grid.rect, grid.lo[1], np.asarray(sun_direction, float),
+                                  sun_radius)))
 
 
 def _sunlit_cells(tri: np.ndarray, rect, y_low: float, sun: np.ndarray,
@@ -182,7 +180,7 @@ def births(sampler, omega, cells, tables: Tables, flux: mi.Color3f):
     weight 0 where the sun does not reach the point. ``flux`` is E_sun times the rectangle's
     area per photon (RGB)."""
     s = cell_sample(cells, sampler.next_2d())
-    x0, x1, z0, z1 = tables.rect
+    x0, x1, z0, z1 = tables.grid.rect
     face, bary, point, geo = tables.grid.locate(dr.fma(s.x, x1 - x0, x0),
                                                 dr.fma(s.y, z1 - z0, z0), mi.Bool(True))
     cos_sun = dr.dot(omega, geo)

@@ -9,8 +9,8 @@ the dielectric water with its absorbing medium; the sun itself is not an emitter
 sun path is counted twice) rendered by ``reference.water_path`` (Mitsuba's path tracing with
 both branches at the first water crossing and analytic transmittance) in two halves of
 ``spp / 2`` stratified samples, each half with its own photon and shadow-ray half; the sun's
-glint (camera -> water mirror -> sun disk); the
-decomposed terms at pixel centres (``reference.terms``).
+glint (camera -> water mirror -> sun disk); the decomposed terms at pixel centres
+(``reference.terms``).
 
 Every output ``X.exr`` gets ``X.noise.json`` (RMS standard error of the mean over the output's
 mask, estimated from the half difference; 0 for deterministic outputs) and, when stochastic,

@@ -30,10 +30,11 @@ import drjit as dr  # imported after reference.variant.activate()
 import mitsuba as mi
 import numpy as np
 
+from reference.dielectric import interface
 from reference.light_tracer import CausticResult
 from reference.mitsuba_scene import Handles
 from reference.parts import Part, TexelGrid
-from reference.water_path import WaterPathIntegrator
+from reference.water_path import WaterPathIntegrator, shape_key
 from scene.model import Scene
 from scene.optics import (
     beer_lambert,
@@ -72,10 +73,9 @@ def pixel_rays(sensor, size: tuple[int, int]):
 def shape_index(handles: Handles, names: list[str], si) -> np.ndarray:
     """Part index of every hit, len(names) for water, -1 for no hit."""
     ids = np.asarray(dr.reinterpret_array(mi.UInt32, si.shape), np.int64)
-    lookup = {int(dr.reinterpret_array(mi.UInt32, mi.ShapePtr(handles.parts[n]))[0]): i
-              for i, n in enumerate(names)}
+    lookup = {shape_key(handles.parts[n]): i for i, n in enumerate(names)}
     if handles.water is not None:
-        lookup[int(dr.reinterpret_array(mi.UInt32, mi.ShapePtr(handles.water))[0])] = len(names)
+        lookup[shape_key(handles.water)] = len(names)
     table = -np.ones(max(max(lookup), int(ids.max(initial=0))) + 1, np.int64)
     for key, value in lookup.items():
         table[key] = value
@@ -246,7 +246,7 @@ def glint_image(scene: Scene, hybrid: Handles, size: tuple[int, int], *, spp: in
     n = w * h
     sensor = hybrid.scene.sensors()[0]
     sampler = mi.load_dict({"type": "independent"})
-    water_key = dr.reinterpret_array(mi.UInt32, mi.ShapePtr(hybrid.water))
+    water_key = shape_key(hybrid.water)
     sun = mi.Vector3f(*[float(c) for c in scene.sun.direction])
     cos_alpha = float(math.cos(scene.sun.angular_radius))
     ior = float(scene.water.ior)
@@ -263,18 +263,11 @@ def glint_image(scene: Scene, hybrid: Handles, size: tuple[int, int], *, spp: in
                          (mi.Float(pixel // w) + jitter.y) / h)
         ray, _ = sensor.sample_ray(0.0, 0.5, pos, mi.Point2f(0.5, 0.5))
         si = hybrid.scene.ray_intersect(mi.Ray3f(ray))
-        water = si.is_valid() & (dr.reinterpret_array(mi.UInt32, si.shape) == water_key[0])
-        n_s = si.sh_frame.n
-        c = dr.clip(-dr.dot(ray.d, n_s), 0.0, 1.0)
-        mirror = ray.d + 2.0 * c * n_s
-        sin_t2 = (1.0 - c * c) / (ior * ior)
-        cos_t = dr.safe_sqrt(1.0 - sin_t2)
-        r_s = (c - ior * cos_t) / (c + ior * cos_t)
-        r_p = (ior * c - cos_t) / (ior * c + cos_t)
-        fresnel = 0.5 * (r_s * r_s + r_p * r_p)
-        towards = water & (dr.dot(mirror, sun) >= cos_alpha)
-        escaped = towards & ~hybrid.scene.ray_test(si.spawn_ray(mirror), towards)
-        value = np.asarray(dr.select(escaped, fresnel, 0.0), np.float64)
+        face = interface(ray.d, si.sh_frame.n, ior)
+        water = si.is_valid() & (dr.reinterpret_array(mi.UInt32, si.shape) == water_key)
+        towards = water & face.entering & (dr.dot(face.reflected, sun) >= cos_alpha)
+        escaped = towards & ~hybrid.scene.ray_test(si.spawn_ray(face.reflected), towards)
+        value = np.asarray(dr.select(escaped, face.fresnel, 0.0), np.float64)
         total += value.reshape(m, n).sum(0)
         done += m
     alpha = scene.sun.angular_radius
