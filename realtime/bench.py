@@ -4,6 +4,11 @@ levels (and per preset: ``--preset best`` times the best preset beside the seed 
 run), next to the cold time (pipeline construction plus the first frame, shader compilation
 included). The GPU-side work is timed as in ``realtime.pipeline`` (GL timer queries on a GPU,
 CPU clock after ``finish()`` on software rasterisers); medians as in ``realtime.render``.
+``cpu_ms`` is the median processor time of as many further warm frames, summed over the
+process's threads (a software rasteriser's threads are the process's; on a GPU it is only the
+driver's side): unlike the frame time it hardly moves when other processes share the cores,
+so it compares runs on a busy machine. On an idle machine a software rasteriser's frame time
+lies between it divided by the rasteriser's thread count and it.
 
 Example::
 
@@ -13,10 +18,24 @@ Example::
 
 from __future__ import annotations
 
+import statistics
+import time
+
 from realtime.context import get_context, renderer_string
 from realtime.presets import resolve_preset
 from realtime.render import median_timings, timed_run
 from scene.loading import with_overrides
+
+
+def cpu_frame_ms(pipeline, frames: int) -> float:
+    """Median processor time (ms, all threads of this process) of ``frames`` warm frames."""
+    times = []
+    for _ in range(frames):
+        pipeline.ctx.finish()
+        start = time.process_time()
+        pipeline.render()
+        times.append((time.process_time() - start) * 1e3)
+    return statistics.median(times)
 
 
 def bench_case(scene, size: int, geometry: str, repeats: int, warmup: int,
@@ -24,9 +43,9 @@ def bench_case(scene, size: int, geometry: str, repeats: int, warmup: int,
     """Median timings (ms) at size x size of ``repeats`` frames after the cold frame and
     ``warmup`` untimed frames; ``cold_ms`` is construction plus the cold frame."""
     run = timed_run(get_context(), scene, (size, size), resolve_preset(preset), geometry,
-                    repeats, untimed=warmup)
+                    repeats, untimed=warmup, read=lambda pipeline: cpu_frame_ms(pipeline, repeats))
     return {"geometry": geometry, "size": size, "triangles": run["water_triangles"],
-            "timings": median_timings(run["warm"]),
+            "timings": median_timings(run["warm"]), "cpu_ms": run["read"],
             "cold_ms": run["setup_ms"] + run["cold"]["total"], "preset": preset}
 
 
@@ -54,5 +73,6 @@ def format_rows(rows: list[dict]) -> str:
         passes = "  ".join(f"{k} {v:7.1f}" for k, v in t.items() if k != "total")
         lines.append(f"{row.get('preset', 'seed'):5s} {case} {row['size']:5d}^2 "
                      f"{row['triangles']:8d} water triangles  "
-                     f"total {t['total']:8.1f} ms (cold {row['cold_ms']:8.1f}) | {passes}")
+                     f"total {t['total']:8.1f} ms (cold {row['cold_ms']:8.1f}, "
+                     f"cpu {row['cpu_ms']:8.1f}) | {passes}")
     return "\n".join(lines)

@@ -2,7 +2,7 @@
 
 Solids come from ``scene.geometry.solid_meshes`` (interleaved position, normal, uv in metres,
 material index); the water is either a vertex grid of ``realtime.grid_resolution`` quads per
-side (displaced once per frame by transform feedback, ``displace_water``) or
+side (displaced once per frame by the water surface pass into ``water_positions``) or
 ``realtime.patches``^2 quad patches for the tessellation stages (displaced in the evaluation
 shader at every draw), both over the pool's interior (``scene.geometry.water_grid``).
 ``scene_uniforms`` packs materials, waves, sun, sky and knobs into the uniform names the
@@ -177,14 +177,6 @@ class GpuScene:
                 self._vaos[key] = self.ctx.vertex_array(
                     program, [(self.water_vbo, "2f", "in_xz")])
         return self._vaos[key]
-
-    def displace_water(self, program) -> None:
-        """Grid path: write the displaced grid vertices into ``water_positions``."""
-        import moderngl
-
-        set_uniforms(program, self.uniforms)
-        self._vao(program, "xz").transform(self.water_positions, moderngl.POINTS,
-                                           vertices=self.water_vertices)
 
     def draw_solids(self, program, uniforms: dict, reversed_order: bool = False) -> None:
         set_uniforms(program, {**self.uniforms, **uniforms})

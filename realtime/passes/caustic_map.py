@@ -2,16 +2,19 @@
 refracted light direction (x, z), the height of the water point behind each texel and a
 coverage flag (0 where no water is), in one float texture.
 
-The displaced water is rasterised first, keeping only the surface point each texel sees; a
-full-screen draw then refracts sunlight at those points, once per texel (the grid's triangles
-cover a texel or two each, and shading them one by one wastes most of a software rasteriser's
-work)."""
+On the grid path one full-screen draw does it all: each texel's sun ray is traced against the
+displaced grid (``caustic_trace.frag.glsl``), which finds the point the rasteriser's depth test
+would keep without rasterising the grid's triangles (a texel or two each, whose set-up is most
+of a software rasteriser's work). On the tessellation path the displaced water is rasterised
+first, keeping only the surface point each texel sees; a full-screen draw then refracts
+sunlight at those points, once per texel."""
 
 from __future__ import annotations
 
 from realtime.gpu_scene import set_uniforms
 from realtime.passes.base import Frame, Pass, float_target, water_stages
 from realtime.passes.photon_caustics import VARIANTS as PHOTON_VARIANTS
+from realtime.passes.water_trace import bind_water_grid, traces_water
 
 
 class CausticMapPass(Pass):
@@ -23,11 +26,16 @@ class CausticMapPass(Pass):
         n = frame.gpu.scene.realtime.caustic_map_size
         ctx = frame.ctx
         caustic_map = frame.textures["caustic_map"] = float_target(frame, (n, n))
+        self.map_fbo = frame.keep(ctx.framebuffer(color_attachments=[caustic_map]))
+        if traces_water(frame):
+            self.trace_program = frame.program({"vertex_shader": "fullscreen.vert.glsl",
+                                                "fragment_shader": "caustic_trace.frag.glsl"})
+            self.trace_vao = frame.keep(ctx.vertex_array(self.trace_program, []))
+            return
         self.points = frame.keep(float_target(frame, (n, n)))
         depth = frame.keep(ctx.depth_renderbuffer((n, n)))
         self.points_fbo = frame.keep(ctx.framebuffer(color_attachments=[self.points],
                                                      depth_attachment=depth))
-        self.map_fbo = frame.keep(ctx.framebuffer(color_attachments=[caustic_map]))
         self.map_program = frame.program({"vertex_shader": "fullscreen.vert.glsl",
                                           "fragment_shader": "caustic_map.frag.glsl"})
         self.map_vao = frame.keep(ctx.vertex_array(self.map_program, []))
@@ -38,6 +46,15 @@ class CausticMapPass(Pass):
         if frame.variants["caustics"] in PHOTON_VARIANTS:
             return  # those variants light receivers from the photon map instead
         ctx = frame.ctx
+        if traces_water(frame):
+            self.map_fbo.use()
+            ctx.disable(moderngl.DEPTH_TEST)
+            m = frame.matrices
+            set_uniforms(self.trace_program, {
+                **frame.gpu.uniforms, **bind_water_grid(frame), "still_origin": m["still_origin"],
+                "still_step_x": m["still_step_x"], "still_step_y": m["still_step_y"]})
+            self.trace_vao.render(moderngl.TRIANGLES, vertices=3)
+            return
         self.points_fbo.use()
         self.points_fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
         ctx.enable(moderngl.DEPTH_TEST)

@@ -6,7 +6,8 @@ area of the map's plane).
 
 Three draws: the solids' depth under the water level; one photon per vertex of a
 ``realtime.photon_grid``^2 grid over the pool, refracted at the displaced surface and marched
-through that depth to its receiver (transform feedback); the grid's triangles drawn at their
+through that depth to its receiver (one fragment per photon, ``photon_trace.frag.glsl``, which
+writes the photon buffer); the grid's triangles drawn at their
 receivers with additive blending, each spreading the flux it received over the area it covers
 (``photon_splat.frag.glsl``). A pipeline with any other caustics variant has no such pass."""
 
@@ -14,7 +15,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from realtime.glsl import get_program
 from realtime.gpu_scene import (
     GL_PRIMITIVE_RESTART_FIXED_INDEX,
     set_uniforms,
@@ -25,7 +25,8 @@ from realtime.transforms import box_corners, sun_matrices
 from scene.optics import refract
 
 VARIANTS = ("area_ratio",)  # the caustics variants that read the photon map
-TRACE_VARYINGS = ("out_receiver", "out_source", "out_flux")
+SPLAT_ATTRIBUTES = ("in_receiver", "in_source", "in_flux")  # the photon buffer's 9 floats
+PHOTONS_BINDING, GRID_BINDING = 0, 1  # as photon_trace.frag.glsl declares them
 
 
 def photon_matrices(scene, n: int) -> dict:
@@ -71,19 +72,21 @@ class PhotonCausticsPass(Pass):
         self.grid = frame.keep(ctx.buffer(xz.tobytes()))
         self.strips = frame.keep(ctx.buffer(strips.tobytes()))
         self.photons = frame.keep(ctx.buffer(reserve=len(xz) * 9 * 4))
-        self.count = len(xz)
         self.depth_program = frame.program({"vertex_shader": SOLID_STAGES["vertex_shader"],
                                             "fragment_shader": "photon_depth.frag.glsl"})
-        self.trace_program = get_program(ctx, {"vertex_shader": "photon_trace.vert.glsl"},
-                                         frame.variants, varyings=TRACE_VARYINGS)
-        self.trace_vao = frame.keep(ctx.vertex_array(
-            self.trace_program, [(self.grid, "2f", "in_xz")]))
+        self.row_vertices = scene.realtime.photon_grid + 1
+        self.trace_program = frame.program({"vertex_shader": "fullscreen.vert.glsl",
+                                            "fragment_shader": "photon_trace.frag.glsl"})
+        self.trace_vao = frame.keep(ctx.vertex_array(self.trace_program, []))
+        # The trace writes no colour; Mesa skips draws without a complete framebuffer.
+        target = frame.keep(ctx.renderbuffer((self.row_vertices, self.row_vertices), 1,
+                                             dtype="f1"))
+        self.trace_fbo = frame.keep(ctx.framebuffer(color_attachments=[target]))
+        self.trace_fbo.color_mask = (False, False, False, False)
         self.splat_program = frame.program({"vertex_shader": "photon_splat.vert.glsl",
                                             "fragment_shader": "photon_splat.frag.glsl"})
         self.splat_vao = frame.keep(ctx.vertex_array(
-            self.splat_program, [(self.photons, "3f 2f 4f", *(v.replace("out_", "in_")
-                                                              for v in TRACE_VARYINGS))],
-            self.strips))
+            self.splat_program, [(self.photons, "3f 2f 4f", *SPLAT_ATTRIBUTES)], self.strips))
 
     def run(self, frame: Frame) -> None:
         import moderngl
@@ -95,13 +98,16 @@ class PhotonCausticsPass(Pass):
         frame.gpu.draw_solids(self.depth_program, {"view_proj": m["photon_view_proj"]})
         ctx.disable(moderngl.DEPTH_TEST)
 
-        # (Transform feedback rasterises nothing, but Mesa skips it without a complete
-        # framebuffer: the depth one stays bound.)
+        self.trace_fbo.use()
         frame.textures["shadow_depth"].use(location=0)
         frame.textures["photon_depth"].use(location=1)
+        self.photons.bind_to_storage_buffer(PHOTONS_BINDING)
+        self.grid.bind_to_storage_buffer(GRID_BINDING)
         set_uniforms(self.trace_program, {
-            **frame.gpu.uniforms, **m, "shadow_map": 0, "photon_depth": 1})
-        self.trace_vao.transform(self.photons, moderngl.POINTS, vertices=self.count)
+            **frame.gpu.uniforms, **m, "shadow_map": 0, "photon_depth": 1,
+            "grid_row_vertices": self.row_vertices})
+        self.trace_vao.render(moderngl.TRIANGLES, vertices=3)
+        ctx.memory_barrier()  # the splat reads the photons as vertices
 
         self.map_fbo.use()
         self.map_fbo.clear(0.0, 0.0, 0.0, 0.0)

@@ -1,5 +1,5 @@
 #version 450 core
-// Water, grid path: the grid vertices as displaced by water_displace.vert.glsl.
+// Water, grid path: the grid vertices as displaced by water_displace.frag.glsl.
 in vec3 in_position;
 uniform mat4 view_proj;
 out vec3 v_position;

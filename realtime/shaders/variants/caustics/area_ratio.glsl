@@ -6,7 +6,7 @@
 // the sun x (1 - F) exp(-sigma_a l), and is drawn with additive blending at its receivers into
 // the photon map, a light-space map along still water's refracted direction: irradiance = flux /
 // area, so if the triangle gets smaller, it gets brighter (pass photon_caustics, shaders
-// photon_trace.vert.glsl and photon_splat.frag.glsl). The receiver p looks up E / E_sun at its
+// photon_trace.frag.glsl and photon_splat.frag.glsl). The receiver p looks up E / E_sun at its
 // own point in that map, times |n . photon_dir| (its area projected onto the map's plane).
 // Shadows come from the map itself: the sun's shadow map gates the photons where they enter the
 // water, and solids under water hide what is behind them along the refracted light, so the

@@ -16,6 +16,9 @@ uniform int caustic_neighbourhood;
 uniform float caustic_gain;
 uniform float water_ior;
 
+// The sum runs over the texels row by row, carrying p - W0 (W0 the texel's still-water point,
+// affine in the texel) from one texel to the next; W lies on W0's sun ray, so p - W is that
+// minus the height of W above still water along the ray.
 float caustic_factor(vec3 p) {
     vec3 t_still = refract_dir(-sun_dir, vec3(0.0, 1.0, 0.0), water_ior);
     vec3 entry = p + t_still * ((water_level - p.y) / t_still.y);
@@ -24,22 +27,30 @@ float caustic_factor(vec3 p) {
     ivec2 size = textureSize(caustic_map, 0);
     ivec2 centre = ivec2(floor(uv * vec2(size)));
     float inv = 1.0 / (2.0 * caustic_sigma * caustic_sigma);
+    vec3 along_sun = sun_dir / sun_dir.y;  // W - W0 per metre of W above the level
     float lit = 0.0, still = 0.0;
     int r = caustic_neighbourhood;
+    ivec2 first = centre - ivec2(r);
+    vec3 row_start = p - (still_origin + float(first.x) * still_step_x
+                          + float(first.y) * still_step_y);
     for (int dy = -r; dy <= r; ++dy) {
+        vec3 to_still = row_start;  // p - W0
+        int ty = centre.y + dy;
+        bool row_inside = ty >= 0 && ty < size.y;
         for (int dx = -r; dx <= r; ++dx) {
-            ivec2 t = centre + ivec2(dx, dy);
-            vec3 w0 = still_origin + float(t.x) * still_step_x + float(t.y) * still_step_y;
-            vec3 e0 = normalize(p - w0) - t_still;
+            vec3 e0 = normalize(to_still) - t_still;
             still += exp(-dot(e0, e0) * inv);
-            if (any(lessThan(t, ivec2(0))) || any(greaterThanEqual(t, size))) continue;
-            vec4 d = texelFetch(caustic_map, t, 0);
-            if (d.w < 0.5) continue;
-            vec3 w = w0 + (d.z - water_level) / sun_dir.y * sun_dir;
-            vec3 dir = vec3(d.x, -sqrt(max(1.0 - d.x * d.x - d.y * d.y, 0.0)), d.y);
-            vec3 e = normalize(p - w) - dir;
-            lit += exp(-dot(e, e) * inv);
+            int tx = centre.x + dx;
+            vec4 d = row_inside && tx >= 0 && tx < size.x
+                ? texelFetch(caustic_map, ivec2(tx, ty), 0) : vec4(0.0);
+            if (d.w >= 0.5) {
+                vec3 dir = vec3(d.x, -sqrt(max(1.0 - d.x * d.x - d.y * d.y, 0.0)), d.y);
+                vec3 e = normalize(to_still - (d.z - water_level) * along_sun) - dir;
+                lit += exp(-dot(e, e) * inv);
+            }
+            to_still -= still_step_x;
         }
+        row_start -= still_step_y;
     }
     return caustic_gain * lit / max(still, 1.0);
 }
@@ -47,7 +58,10 @@ float caustic_factor(vec3 p) {
 // What the shading asks of every caustics variant: the factor, per channel, that scales the
 // direct sun (diffuse and specular, with the unrefracted sun's cosine) on a receiver p under
 // water with normal n, given the shadow map's visibility. The report's: visibility times the
-// caustic factor, the same in every channel.
+// caustic factor, the same in every channel. Where the shadow map hides the sun, or the face
+// turns away from it (the shading's sun terms are 0 there whatever the factor), the factor
+// does not matter and the sum is skipped.
 vec3 caustic_sun_factor(vec3 p, vec3 n, float visible) {
+    if (visible <= 0.0 || dot(n, sun_dir) <= 0.0) return vec3(0.0);
     return vec3(visible * caustic_factor(p));
 }

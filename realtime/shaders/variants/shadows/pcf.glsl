@@ -39,16 +39,9 @@ vec2 receiver_plane_slope(vec3 p, float limit) {
     return len > limit ? g * (limit / len) : g;
 }
 
-float sun_visibility(vec3 p) {
-    float limit = MAX_SLOPE * shadow_unit_slope();
-    vec2 slope = receiver_plane_slope(p, limit);  // derivatives first, in uniform control flow
-    vec3 s = shadow_coords(p);
-    ivec2 size = textureSize(shadow_map, 0);
-    if (any(lessThan(s.xy, vec2(0.0))) || any(greaterThan(s.xy, vec2(size)))) return 1.0;
-    ivec2 centre = ivec2(floor(s.xy));
-    float own = texelFetch(shadow_map, clamp(centre, ivec2(0), size - 1), 0).r;
-    bool own_lit = s.z + dot(slope, vec2(centre) + 0.5 - s.xy) - shadow_bias <= own;
-    int radius = max(shadow_pcf, 1);
+// The lit count over the (2 radius + 1)^2 texels around p's texel `centre`.
+float pcf_lit_count(vec3 s, vec2 slope, ivec2 centre, ivec2 size, float own, bool own_lit,
+                    float limit, int radius) {
     float lit = 0.0;
     for (int dy = -radius; dy <= radius; ++dy) {
         for (int dx = -radius; dx <= radius; ++dx) {
@@ -60,6 +53,23 @@ float sun_visibility(vec3 p) {
             lit += seen || (own_lit && joined) ? 1.0 : 0.0;
         }
     }
+    return lit;
+}
+
+float sun_visibility(vec3 p) {
+    float limit = MAX_SLOPE * shadow_unit_slope();
+    vec2 slope = receiver_plane_slope(p, limit);  // derivatives first, in uniform control flow
+    vec3 s = shadow_coords(p);
+    ivec2 size = textureSize(shadow_map, 0);
+    if (any(lessThan(s.xy, vec2(0.0))) || any(greaterThan(s.xy, vec2(size)))) return 1.0;
+    ivec2 centre = ivec2(floor(s.xy));
+    float own = texelFetch(shadow_map, clamp(centre, ivec2(0), size - 1), 0).r;
+    bool own_lit = s.z + dot(slope, vec2(centre) + 0.5 - s.xy) - shadow_bias <= own;
+    int radius = max(shadow_pcf, 1);
+    // The usual 3 x 3 footprint with a constant radius, which the compiler unrolls.
+    float lit = radius == 1
+        ? pcf_lit_count(s, slope, centre, size, own, own_lit, limit, 1)
+        : pcf_lit_count(s, slope, centre, size, own, own_lit, limit, radius);
     float n = float(2 * radius + 1);
     return lit / (n * n);
 }

@@ -1,7 +1,8 @@
 #version 450 core
-// Area-ratio caustics, step 1: one photon per vertex of a grid over the pool (transform
-// feedback). The vertex W is the displaced water surface; sunlight refracts there by Snell's
-// law, keeps the exact Fresnel transmission 1 - F and is absorbed by exp(-sigma_a l) along the
+// Area-ratio caustics, step 1: one photon per vertex of a grid over the pool, one fragment
+// per vertex of a (grid + 1)^2 viewport (fragments are shaded on every rasteriser thread),
+// written into the photon buffer the splat step draws. The vertex W is the displaced water
+// surface; sunlight refracts there by Snell's law, keeps the exact Fresnel transmission 1 - F and is absorbed by exp(-sigma_a l) along the
 // refracted path of length l to its receiver R, the first solid the refracted ray meets. R is
 // found by marching the ray through the photon depth map (solids under water, seen along the
 // still water's refracted direction, which the refracted rays stay close to), then bisecting
@@ -16,15 +17,17 @@ uniform vec3 sun_dir;  // towards the sun, unit
 uniform float water_ior;
 uniform vec3 water_absorption;  // sigma_a per channel (1/m)
 uniform int photon_map_texels;
-in vec2 in_xz;
-out vec3 out_receiver;  // R in the photon map: texture coordinates and depth
-out vec2 out_source;    // W on a plane perpendicular to the sun (m): where the photon started
-out vec4 out_flux;      // (1 - F) exp(-sigma_a l) x sun visibility at W, per channel; 1 if R found
+// Per photon, 9 floats: R in the photon map (texture coordinates and depth); W on a plane
+// perpendicular to the sun (m), where the photon started; (1 - F) exp(-sigma_a l) x sun
+// visibility at W, per channel, and 1 if R was found.
+layout(std430, binding = 0) writeonly buffer Photons { float photons[]; };
+layout(std430, binding = 1) readonly buffer PhotonGrid { vec2 grid_xz[]; };
+uniform int grid_row_vertices;  // photon_grid + 1
 
 // How far the photon is in front of (< 0) or behind (> 0) the first solid under water at its
 // texel of the photon map.
 float behind(vec3 c) {
-    return c.z - texture(photon_depth, c.xy).r;
+    return c.z - textureLod(photon_depth, c.xy, 0.0).r;
 }
 
 // Ray parameter (m) at which c0 + s dc leaves the unit cube of the map.
@@ -34,6 +37,9 @@ float exit_distance(vec3 c0, vec3 dc) {
 }
 
 void main() {
+    ivec2 vertex = ivec2(gl_FragCoord.xy);  // (column, row)
+    int index = vertex.y * grid_row_vertices + vertex.x;
+    vec2 in_xz = grid_xz[index];
     vec3 w = vec3(in_xz.x, water_level + water_displacement(in_xz), in_xz.y);
     vec3 n = wave_normal(in_xz);
     vec3 t = refract_dir(-sun_dir, n, water_ior);
@@ -41,7 +47,7 @@ void main() {
     float transmitted = cos_i > 0.0 ? 1.0 - fresnel_dielectric(cos_i, water_ior) : 0.0;
     vec3 side = normalize(abs(sun_dir.y) < 0.99 ? cross(sun_dir, vec3(0.0, 1.0, 0.0))
                                                 : cross(sun_dir, vec3(1.0, 0.0, 0.0)));
-    out_source = vec2(dot(w, side), dot(w, cross(sun_dir, side)));
+    vec2 source = vec2(dot(w, side), dot(w, cross(sun_dir, side)));
 
     vec3 c0 = photon_coords(w);
     vec3 dc = photon_coords(w + t) - c0;  // per metre along t (the map is affine)
@@ -73,6 +79,9 @@ void main() {
     }
     vec3 absorbed = beer_lambert(water_absorption, s_hit);
     float lit = shadow_filtered(w, 0);  // the sun reaches W (the shadow map holds no water)
-    out_receiver = c0 + s_hit * dc;
-    out_flux = vec4(transmitted * lit * absorbed * found, found);
+    vec3 receiver = c0 + s_hit * dc;
+    vec4 flux = vec4(transmitted * lit * absorbed * found, found);
+    float record[9] = float[9](receiver.x, receiver.y, receiver.z, source.x, source.y,
+                               flux.x, flux.y, flux.z, flux.w);
+    for (int k = 0; k < 9; ++k) photons[9 * index + k] = record[k];
 }
