@@ -96,17 +96,20 @@ def direct_irradiance_halves(scene: Scene, tracer: Handles, part: Part, grid: Te
     p, n, g = (a.reshape(-1, 3)[flat] for a in (position, normal, geo))
     offset = p + g * (1e-4 * (1.0 + np.abs(p).max(-1, keepdims=True)))
     origin = mi.Point3f(*[mi.Float(offset[:, i].astype(np.float32)) for i in range(3)])
+    shading = mi.Vector3f(*[mi.Float(n[:, i].astype(np.float32)) for i in range(3)])
+    geometric = mi.Vector3f(*[mi.Float(g[:, i].astype(np.float32)) for i in range(3)])
     for half, total in enumerate(totals):
+        lit_sum = dr.zeros(mi.Float, len(p))  # sum over the rays of max(0, n . omega) V
         for k in range(rays):
             key = ((seed * halves + half) * 613 + k * 31 + 1) % 2**32
             sampler.seed(dr.opaque(mi.UInt32, key), len(p))
             omega = frame.to_world(mi.warp.square_to_uniform_cone(sampler.next_2d(), cos_cut))
-            dr.eval(omega)
-            om = np.stack([np.asarray(omega.x), np.asarray(omega.y), np.asarray(omega.z)], -1)
-            cos = np.sum(n * om, -1)
-            lit = (cos > 0.0) & (np.sum(g * om, -1) > 0.0)
-            blocked = np.asarray(tracer.scene.ray_test(mi.Ray3f(origin, omega), mi.Bool(lit)))
-            value = np.zeros(flat.shape)
-            value[flat] = np.where(lit & ~blocked, cos, 0.0)
-            total += value.reshape(total.shape)
+            cos = dr.dot(shading, omega)
+            lit = (cos > 0.0) & (dr.dot(geometric, omega) > 0.0)
+            blocked = tracer.scene.ray_test(mi.Ray3f(origin, omega), lit)
+            lit_sum += dr.select(lit & ~blocked, cos, 0.0)
+            dr.eval(lit_sum)  # one kernel per ray: the sampling, the shadow ray, the sum
+        value = np.zeros(flat.shape)
+        value[flat] = np.asarray(lit_sum, np.float64)
+        total += value.reshape(total.shape)
     return [t / (rays * sun_disk_mean_cosine(scene.sun.angular_radius)) for t in totals]

@@ -11,17 +11,17 @@ reflected with the exact unpolarized Fresnel probability R and refracted otherwi
 weight is multiplied by exp(-sigma_a t) per segment. At the first diffuse receiver it is
 accumulated in that receiver's texel grid, divided by the surface area of a texel (the uv
 Jacobian of Mitsuba's mesh parametrisation, per face, so spheres are exact too); each photon
-deposits at most once, so the kernel returns (texel, weight) per photon and a second kernel
-scatter-adds them (float32 atomics: a texel gets a few thousand deposits, far below float32's
-resolution of 1e-7). Every photon's energy ends in one tally: deposited under water, deposited
-in air, absorbed, escaped (to the sky), truncated.
+deposits at most once, (texel, weight), scatter-added at the end of the same kernel (float32
+atomics: a texel gets a few thousand deposits, far below float32's resolution of 1e-7).
+Every photon's energy ends in one tally: deposited under water, deposited in air, absorbed,
+escaped (to the sky), truncated.
 
 The water is the same triangle mesh the renders use (``Quality.water_resolution`` quads per
 side, 1024 in ``standard``: four times finer than the real-time grid's default 256), with its
 analytic vertex normals interpolated; the tracer walks its grid (``reference.heightfield``)
-instead of asking Embree, and asks Embree only about the receivers. Where the time goes on two
-cores (4 M photons per batch, ~0.37 s): the tracing kernel (births, one receiver query, Fresnel;
-the grid walks are skipped for most rays) ~85 %, the scatter ~9 %, the tallies' sums ~3 %.
+instead of asking Embree, and asks Embree only about the receivers. One kernel per batch of 4 M
+photons does everything (births, one receiver query, Fresnel, the grid walks, skipped for most
+rays; the deposits and the tallies), so nothing per photon goes through memory.
 
 Photons alternate between two independent halves (even and odd batches) so that every texel has
 a noise estimate: ``E = (A + B) / 2``, ``sigma(E) ~ |A - B| / 2``. Irradiance is returned relative
@@ -120,16 +120,22 @@ def trace_caustics(scene: Scene, handles: Handles, parts: list[Part],
 
 
 def _accumulate(out, buffer, tallies: dict[str, np.ndarray]) -> None:
-    """Add one batch's deposits to the texel buffer and its flux to the tallies."""
+    """Add one batch's deposits to the texel buffer and its flux to the tallies, in the
+    tracing kernel itself: nothing per photon is written to memory. The tallies are summed
+    per thread in float64 (``ReduceMode.Expand``: each thread its own copy, no atomics), so a
+    batch of millions of small fluxes keeps its precision."""
     *fluxes, dep_index, dep_value = out
     total = dr.width(buffer) // 3
-    dr.eval(*fluxes, dep_index, dep_value)  # one kernel (each reduction would run its own)
-    dr.sync_thread()  # waiting here keeps both cores on the kernel (without: often ~1.8x slower)
     deposit = dr.max(dep_value) > 0.0
     for channel, values in enumerate((dep_value.x, dep_value.y, dep_value.z)):
         dr.scatter_reduce(dr.ReduceOp.Add, buffer, values, dep_index + channel * total, deposit)
-    sums = [dr.sum(c) for tally in fluxes for c in (tally.x, tally.y, tally.z)]
-    dr.eval(buffer, *sums)
-    flat = np.array([s[0] for s in sums], np.float64).reshape(len(TALLIES), 3)
+    sums = dr.zeros(mi.Float64, 3 * len(TALLIES))
+    for i, tally in enumerate(fluxes):
+        for channel, values in enumerate((tally.x, tally.y, tally.z)):
+            dr.scatter_reduce(dr.ReduceOp.Add, sums, mi.Float64(values),
+                              mi.UInt32(3 * i + channel), mode=dr.ReduceMode.Expand)
+    dr.eval(buffer, sums)  # one kernel: the photons, their deposits and the tallies
+    dr.sync_thread()  # waiting here keeps both cores on the kernel (without: often ~1.8x slower)
+    flat = np.asarray(sums, np.float64).reshape(len(TALLIES), 3)
     for name, value in zip(TALLIES, flat):
         tallies[name] += value

@@ -95,12 +95,14 @@ def medium_dict(scene: Scene) -> dict | None:
 
 def build_scene(scene: Scene, parts: list[Part], flavour: str, *, size, spp: int,
                 max_depth: int, water_resolution: int, albedo_textures: dict[str, np.ndarray],
-                emission_textures: dict[str, np.ndarray] | None = None) -> Handles:
+                emission_textures: dict[str, np.ndarray] | None = None,
+                water_geometry=None) -> Handles:
     """Load one flavour (``hybrid``, ``plain`` or ``solids``) of the scene into Mitsuba.
 
     ``albedo_textures`` maps part names to (h, w, 3) albedo images (parts without a pattern
     may be missing: their constant albedo is used); ``emission_textures`` maps part names to
-    (h, w, 3) emitted radiance (hybrid only).
+    (h, w, 3) emitted radiance (hybrid only); ``water_geometry`` is the water's
+    ``scene.geometry.water_mesh`` at ``water_resolution`` when the caller has it already.
     """
     import mitsuba as mi
 
@@ -137,7 +139,9 @@ def build_scene(scene: Scene, parts: list[Part], flavour: str, *, size, spp: int
         handles.parts[part.name] = mesh
         items[part.name] = mesh
     if flavour != "solids":
-        water = water_mesh(scene.water, scene.pool, water_resolution)
+        water = water_geometry
+        if water is None:
+            water = water_mesh(scene.water, scene.pool, water_resolution)
         props = mi.Properties()
         props["bsdf"] = mi.load_dict({"type": "dielectric", "int_ior": float(scene.water.ior),
                                       "ext_ior": 1.0})

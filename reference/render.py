@@ -7,10 +7,10 @@ two independent halves too);
 the hybrid Mitsuba scene (all first-diffuse-hit sunlight as emission albedo / pi * E, the sky,
 the dielectric water with its absorbing medium; the sun itself is not an emitter there, so no
 sun path is counted twice) rendered by ``reference.water_path`` (Mitsuba's path tracing with
-both branches at the first water crossing and analytic transmittance) in two halves of
-``spp / 2`` stratified samples, each half with its own photon and shadow-ray half; the sun's
-glint (camera -> water mirror -> sun disk); the decomposed terms at pixel centres
-(``reference.terms``).
+both branches at the first water crossing and analytic transmittance; the sun's glint, camera
+-> water mirror -> sun disk, is its mirror branch) in two halves of ``spp / 2`` stratified
+samples, each half with its own photon and shadow-ray half; the decomposed terms at pixel
+centres (``reference.terms``).
 
 Every output ``X.exr`` gets ``X.noise.json`` (RMS standard error of the mean over the output's
 mask, estimated from the half difference; 0 for deterministic outputs) and, when stochastic,
@@ -22,6 +22,7 @@ mask, estimated from the half difference; 0 for deterministic outputs) and, when
 
 from __future__ import annotations
 
+import gc
 import math
 import time
 from pathlib import Path
@@ -29,9 +30,11 @@ from pathlib import Path
 import numpy as np
 
 from reference.errors import NonFiniteOutputError
+from reference.memory import check_fits as check_memory_fits
 from reference.parts import TexelGrid, albedo_texture, has_pattern, receiver_parts
 from reference.quality import Quality, preset
 from reference.variant import activate
+from scene.geometry import water_mesh
 from scene.images import write_exr, write_json, write_png
 from scene.model import Scene
 
@@ -61,6 +64,7 @@ def render_reference(scene: Scene, out_dir, *, size=None, quality="standard", se
 
     q = quality if isinstance(quality, Quality) else preset(quality)
     size = tuple(int(s) for s in (size or scene.camera.resolution))
+    check_memory_fits(scene, size, q)  # refuse what would not fit before any work
     out_dir = Path(out_dir)
     timings: dict[str, float] = {}
     clock = time.perf_counter()
@@ -80,7 +84,8 @@ def render_reference(scene: Scene, out_dir, *, size=None, quality="standard", se
     albedos = {p.name: albedo_texture(scene, p, egrids[p.name]) for p in parts
                if has_pattern(scene, p)}
     common = dict(size=size, spp=max(2, q.spp // 2), max_depth=q.max_depth,
-                  water_resolution=q.water_resolution, albedo_textures=albedos)
+                  water_resolution=q.water_resolution, albedo_textures=albedos,
+                  water_geometry=water_mesh(scene.water, scene.pool, q.water_resolution))
     tracer = build_scene(scene, parts, "tracer", **common)
     lap("scene_build")
     caustics = light_tracer.trace_caustics(scene, tracer, parts, cgrids, photons=q.photons,
@@ -93,6 +98,10 @@ def render_reference(scene: Scene, out_dir, *, size=None, quality="standard", se
              for p in parts}
     direct = [{name: pair[k] for name, pair in pairs.items()} for k in range(2)]
     del tracer
+    # Dr.Jit compiles a call for every live instance of a Mitsuba class into the kernels: free
+    # the tracer's objects now, so the view's kernels hold only the hybrid scene's (the solids
+    # scene is built after the view for the same reason)
+    gc.collect()
     lap("direct_light")
     emit = [emission_textures(scene, parts, cgrids, egrids, albedos, half, direct[k])
             for k, half in enumerate(caustics.halves)]
@@ -101,7 +110,7 @@ def render_reference(scene: Scene, out_dir, *, size=None, quality="standard", se
         for half in emit:
             half.setdefault(name, np.zeros(shape))
     hybrid = build_scene(scene, parts, "hybrid", emission_textures=emit[0], **common)
-    solids = build_scene(scene, parts, "solids", **common)
+    del common["water_geometry"]  # built once for both flavours; Mitsuba holds its own copy
     params = mi.traverse(hybrid.scene)
 
     def use_half(k: int) -> None:
@@ -109,23 +118,17 @@ def render_reference(scene: Scene, out_dir, *, size=None, quality="standard", se
             params[f"{name}.emitter.radiance.data"] = mi.TensorXf(texture.astype(np.float32))
         params.update()
 
-    view = WaterPathIntegrator(hybrid.water, scene.water, max_depth=q.max_depth)
+    view = WaterPathIntegrator(hybrid.water, scene.water, max_depth=q.max_depth, sun=scene.sun)
     lap("hybrid_build")
-    halves = []
-    for k in range(2):
-        use_half(k)
-        image = np.array(mi.render(hybrid.scene, integrator=view, spp=max(1, q.spp // 2),
-                                   seed=2 * seed + k), np.float64)[..., :3]
-        halves.append(image)
+    halves = view_halves(mi, hybrid, view, use_half, spp=q.spp, seed=seed)
     lap("view_render")
-    glint = terms.glint_image(scene, hybrid, size, spp=max(2, q.spp), seed=seed)
-    lap("glint")
+    solids = build_scene(scene, parts, "solids", **common)
     images = terms.pixel_terms(scene, hybrid, solids, parts, cgrids, caustics, size,
                                spp=q.term_spp,
                                shadow_rays=q.shadow_rays, max_depth=q.max_depth, seed=seed,
                                use_half=use_half)
     lap("decomposed_terms")
-    images["final"] = (halves[0] + halves[1]) / 2.0 + glint
+    images["final"] = (halves[0] + halves[1]) / 2.0
     images["final.noise"] = np.abs(halves[0] - halves[1]) / 2.0
     bad_samples = int(images.pop("non_finite_samples")[0])
     noise = write_outputs(out_dir, images)
@@ -144,6 +147,18 @@ def render_reference(scene: Scene, out_dir, *, size=None, quality="standard", se
     }
     write_json(out_dir / "meta.json", meta)
     return meta
+
+
+def view_halves(mi, hybrid, view, use_half, *, spp: int, seed: int) -> list[np.ndarray]:
+    """The view (glint included) in two independent halves of ``spp / 2`` samples, each with
+    its own photon and shadow-ray half; (h, w, 3) each."""
+    halves = []
+    for k in range(2):
+        use_half(k)
+        image = mi.render(hybrid.scene, integrator=view, spp=max(1, spp // 2),
+                          seed=2 * seed + k)
+        halves.append(np.array(image, np.float64)[..., :3])
+    return halves
 
 
 def write_outputs(out_dir: Path, images: dict[str, np.ndarray]) -> dict[str, float]:

@@ -94,31 +94,34 @@ def estimate_radiance(handles: Handles, integrator: WaterPathIntegrator, rays, i
     emission, so the half difference holds the photon noise too)."""
     sampler = mi.load_dict({"type": "independent"})
     n = len(active)
-    halves = [np.zeros((n, 3)), np.zeros((n, 3))]
+    # only the active rays (the water pixels) get lanes: the others would cost a lane each
+    lanes = np.flatnonzero(active).astype(np.uint32)
+    k = len(lanes)
+    halves = [np.zeros((k, 3)), np.zeros((k, 3))]
     per_half = max(1, spp // 2)
-    chunk = max(1, min(per_half, MAX_LANES // max(n, 1)))
+    chunk = max(1, min(per_half, MAX_LANES // max(k, 1)))
     bad = 0
     call = 0
     for half in range(2):
         if use_half is not None:
             use_half(half)
         done = 0
-        while done < per_half:
+        while done < per_half and k > 0:
             m = min(chunk, per_half - done)
-            index = dr.arange(mi.UInt32, n * m) % n
+            index = dr.gather(mi.UInt32, mi.UInt32(lanes), dr.arange(mi.UInt32, k * m) % k)
             tiled = mi.Ray3f(dr.gather(mi.Point3f, rays.o, index),
                              dr.gather(mi.Vector3f, rays.d, index))
-            mask = dr.gather(mi.Bool, mi.Bool(active), index)
-            sampler.seed(dr.opaque(mi.UInt32, (seed * 7919 + call * 104729 + 17) % 2**32), n * m)
-            value = integrator.radiance(handles.scene, sampler, tiled, in_water, mask)
+            sampler.seed(dr.opaque(mi.UInt32, (seed * 7919 + call * 104729 + 17) % 2**32), k * m)
+            value = integrator.radiance(handles.scene, sampler, tiled, in_water, True)
             dr.eval(value)  # one kernel for all three channels
-            value = to_np(value).reshape(m, n, 3)
+            value = to_np(value).reshape(m, k, 3)
             finite = np.isfinite(value).all(-1)
-            bad += int((~finite & active[None, :]).sum())
+            bad += int((~finite).sum())
             halves[half] += np.where(finite[..., None], value, 0.0).sum(0)
             done += m
             call += 1
-    a, b = halves[0] / per_half, halves[1] / per_half
+    a, b = np.zeros((n, 3)), np.zeros((n, 3))
+    a[lanes], b[lanes] = halves[0] / per_half, halves[1] / per_half
     return (a + b) / 2.0, np.abs(a - b) / 2.0, bad
 
 
@@ -154,8 +157,14 @@ def pixel_terms(scene: Scene, hybrid: Handles, solids: Handles, parts: list[Part
     refl_rays = si.spawn_ray(vec3(mirror))
     paths = WaterPathIntegrator(hybrid.water, scene.water, max_depth=max_depth,
                                 split_first=False)
-    refl_l, refl_noise, bad1 = estimate_radiance(hybrid, paths, refl_rays, False, water, spp,
-                                                 seed, use_half)
+    # a mirror ray that meets nothing sees the sky in every sample: one sample per half
+    # gives it exactly; only the others are path traced with ``spp`` samples
+    escapes = ~np.asarray(hybrid.scene.ray_test(refl_rays, mi.Bool(water)))
+    refl_l, refl_noise, bad1 = estimate_radiance(hybrid, paths, refl_rays, False,
+                                                 water & ~escapes, spp, seed, use_half)
+    sky_l = estimate_radiance(hybrid, paths, refl_rays, False, water & escapes, 2, seed + 2,
+                              use_half)[0]
+    refl_l = np.where((water & escapes)[:, None], sky_l, refl_l)
     refl_l += water[:, None] * sun_disk(scene, hybrid, refl_rays, mirror)
     out["reflection"] = np.where(water[:, None], refl_l, 0.0)
     noise["reflection"] = refl_noise

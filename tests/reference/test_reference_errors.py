@@ -99,14 +99,16 @@ def test_bad_scene_exits_2_with_one_line(tmp_path):
 @pytest.mark.mitsuba
 def test_nan_in_an_output_exits_2_with_one_line(tmp_path, monkeypatch, capsys):
     from experiments.cli import main
-    from reference import terms
+    from reference import render
 
-    def poisoned(scene, hybrid, size, **kwargs):
-        image = np.zeros((size[1], size[0], 3))
-        image[3, 2, 1] = np.nan
-        return image
+    real_view = render.view_halves
 
-    monkeypatch.setattr(terms, "glint_image", poisoned)
+    def poisoned(*args, **kwargs):
+        halves = real_view(*args, **kwargs)
+        halves[1][3, 2, 1] = np.nan
+        return halves
+
+    monkeypatch.setattr(render, "view_halves", poisoned)
     code = main(["render", "reference", "--scene", "flat", "--out", str(tmp_path / "o"),
                  "--size", "8x8", "--quality", "preview"])
     err = capsys.readouterr().err.strip().splitlines()
