@@ -29,9 +29,13 @@ test: setup lint
 lint: setup
 	$(BIN)/ruff check .
 
+# Every speed figure in one run: the real-time frame at 512^2 (seed and best, per pass), the
+# light tracer and the standard 512^2 reference (two seeds: time and seed-to-seed SSIM), and a
+# fully cached study (filled first where renders are missing) with the paper study's estimate.
 bench: setup
-	$(BIN)/waterbench bench realtime
-	$(BIN)/waterbench bench reference
+	$(BIN)/waterbench bench realtime --sizes 512 --levels "" --preset best
+	$(BIN)/waterbench bench reference --size 512x512 --quality standard --seeds 2
+	$(BIN)/waterbench bench study $(STUDY) --out $(STUDY_OUT)
 
 clean:
 	rm -rf $(VENV) results .pytest_cache .hypothesis

@@ -49,9 +49,14 @@ _RENDERER_PACKAGES = {"realtime": ("realtime", "scene"), "reference": ("referenc
 PARTIAL = ".partial"
 CLAIM_PREFIX = ".claim-"  # CACHE/.partial/.claim-<renderer>-<key>: who is making it
 CLAIM_POLL_S = 0.2
-# Sources of a renderer package that choose what to render but never how: a render's spec
-# already holds what they chose (the variants), so editing them keeps the cache valid.
-NOT_RENDERING = {Path("realtime/presets.py")}
+# Sources of a renderer package that never change a render's pixels, so editing them keeps the
+# cache valid: what chooses what to render (a render's spec already holds what they chose: the
+# variants; the resolved scene that reading and checking a scene file gave), the memory
+# estimates that refuse a render before it starts, and the benchmarks.
+NOT_RENDERING = {Path("realtime/presets.py"), Path("scene/loading.py"),
+                 Path("scene/tomlfile.py"), Path("scene/renderable.py"),
+                 Path("scene/memory_budget.py"), Path("reference/memory.py"),
+                 Path("reference/bench.py"), Path("realtime/bench.py")}
 
 
 @functools.cache

@@ -90,14 +90,17 @@ def compare_render_dirs(rt_dir, ref_dir, effects=(), noise_dir=None) -> list[dic
     rt = check_render_dir(rt_dir, "RT_DIR")
     ref = check_render_dir(ref_dir, "REF_DIR")
     noise = check_render_dir(noise_dir, "--noise") if noise_dir is not None else None
-    rows = []
-    for name in choose_effects(list(effects), [d for d in (rt, ref, noise) if d is not None]):
-        effect = EFFECTS[name]
-        dirs = [d for d in (rt, ref, noise) if d is not None]
+    dirs = [d for d in (rt, ref, noise) if d is not None]
+    chosen = choose_effects(list(effects), dirs)
+    for name in chosen:  # every buffer checked before any score is computed
         try:
-            check_same_size(dirs, [s for s in buffers_needed(effect) if holds_all(dirs, s)])
+            check_same_size(dirs, [s for s in buffers_needed(EFFECTS[name])
+                                   if holds_all(dirs, s)])
         except SizeMismatch as error:
             raise CompareError(f"{name}: cannot compare: {error}") from None
+    rows = []
+    for name in chosen:
+        effect = EFFECTS[name]
         try:
             scores = compare_dirs(effect, rt, ref)
             floors = compare_dirs(effect, noise, ref) if noise is not None else {}
@@ -181,9 +184,12 @@ def register(app: typer.Typer) -> None:
                                             "scene value (renders nothing); repeatable"),
     ) -> None:
         """Per-effect scores of a real-time render against a reference render."""
-        rows = compare_render_dirs(rt_dir, ref_dir, effect, noise)
+        for directory, role in ((rt_dir, "RT_DIR"), (ref_dir, "REF_DIR"), (noise, "--noise")):
+            if directory is not None:
+                check_render_dir(directory, role)
         checked = check_sets(sets, [d for d in (rt_dir, ref_dir, noise) if d is not None]) \
-            if sets else {}
+            if sets else {}  # before any score is computed
+        rows = compare_render_dirs(rt_dir, ref_dir, effect, noise)
         if as_json:
             data = json.loads(to_json(rows, rt_dir, ref_dir, noise))
             data["set"] = checked

@@ -68,6 +68,9 @@ def register(render: typer.Typer, bench: typer.Typer, validate: typer.Typer,
         photons: int = typer.Option(1 << 24, "--photons", help="photon paths to time"),
         size: str = typer.Option("128x128", "--size", help="WxH of the timed render"),
         quality: str = typer.Option("preview", "--quality", help="quality of the timed render"),
+        seeds: int = typer.Option(1, "--seeds", min=1,
+                                  help="renders with seeds 0..N-1; with 2 or more, the "
+                                       "seed-to-seed SSIM and mean radiance of seeds 0 and 1"),
     ) -> None:
         """Print light-tracer photon paths/s and the per-stage times of one render."""
         from reference import render_reference
@@ -79,11 +82,30 @@ def register(render: typer.Typer, bench: typer.Typer, validate: typer.Typer,
                    f"{rate['paths_per_second'] / 1e6:.2f} M paths/s "
                    f"(water mesh {rate['water_triangles']} triangles)")
         with tempfile.TemporaryDirectory() as tmp:
-            meta = render_reference(loaded, tmp, size=parse_size(size), quality=quality)
-        for stage, ms in meta["timings"].items():
-            typer.echo(f"  {stage:18s} {ms / 1000:8.2f} s")
-        typer.echo(f"  {'total':18s} {meta['total_ms'] / 1000:8.2f} s "
-                   f"({meta['size'][0]}x{meta['size'][1]} {quality})")
+            for seed in range(seeds):
+                out = Path(tmp) / f"seed{seed}"
+                meta = render_reference(loaded, out, size=parse_size(size), quality=quality,
+                                        seed=seed)
+                typer.echo(f"render, seed {seed}:")
+                for stage, ms in meta["timings"].items():
+                    typer.echo(f"  {stage:18s} {ms / 1000:8.2f} s")
+                typer.echo(f"  {'total':18s} {meta['total_ms'] / 1000:8.2f} s "
+                           f"({meta['size'][0]}x{meta['size'][1]} {quality})")
+            if seeds >= 2:
+                typer.echo(seed_to_seed_line(Path(tmp) / "seed0", Path(tmp) / "seed1"))
+
+    def seed_to_seed_line(first: Path, second: Path) -> str:
+        """The reference's own noise: composite SSIM of two seeds (all pixels and the water)
+        and the mean radiance of each, as the study's noise floor measures it."""
+        from experiments.metrics import ssim_image
+        from scene.images import read_exr
+
+        a, b = read_exr(first / "final.exr"), read_exr(second / "final.exr")
+        water = read_exr(first / "water_mask.exr") > 0.5
+        means = [", ".join(f"{v:.5f}" for v in img.reshape(-1, 3).mean(0)) for img in (a, b)]
+        return (f"seed 0 vs 1: composite SSIM {ssim_image(a, b):.4f}, on the water "
+                f"{ssim_image(a, b, water):.4f}; mean radiance (r, g, b) {means[0]} vs "
+                f"{means[1]}")
 
     @validate.command("reference")
     def validate_reference_cmd(

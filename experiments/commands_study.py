@@ -1,10 +1,15 @@
 """`waterbench study run | figures | check | bless`.
 
-- ``study run STUDY --out DIR [--executor local|dask] [--scheduler ADDRESS] [--workers N]``:
-  STUDY is a shipped study's name (smoke, default, paper) or a TOML file. Its last lines name
-  every (scene, effect, variant, metric) whose score is worse than the seed's beyond the noise
-  floor (``experiments.flags``), one line each.
-- ``study figures DIR``: figures and tables from DIR's results and cached renders.
+- ``study run STUDY --out DIR [--executor local|dask] [--scheduler ADDRESS] [--workers N]
+  [--dry-run]``: STUDY is a shipped study's name (smoke, default, paper) or a TOML file. Before
+  it renders it prints how many renders are missing and about how long they take, from the
+  wall times of the renders already cached (``experiments.estimate``); ``--dry-run`` prints
+  that and stops, writing nothing. Its last lines name every (scene, effect, variant, metric)
+  whose score is worse than the seed's beyond the noise floor (``experiments.flags``), one
+  line each.
+- ``study figures DIR``: figures and tables from DIR's results and cached renders; when the
+  results, the budget, ``study.json`` and the code of ``experiments`` are what the figures
+  already there were made from (``figures/.made-from.json``), it says so and makes nothing.
 - ``study check DIR``: compare DIR's baseline scores with ``experiments/thresholds.toml``.
 - ``study bless DIR``: rewrite the thresholds file from DIR's results (the only way it changes).
 """
@@ -16,10 +21,55 @@ from pathlib import Path
 import typer
 
 from experiments.executors import EXECUTORS, ExecutorError
+from scene.images import write_json
+
+FIGURES_STAMP = ".made-from.json"  # what the figures in OUT/figures were made from
+
+
+def _figure_inputs(out: Path) -> str:
+    """Hash of everything the figures are made from: the study's results, budget and
+    study.json (whose rows name the cached renders by content key) and the code of
+    ``experiments``."""
+    import hashlib
+
+    digest = hashlib.sha256()
+    for path in [out / name for name in ("results.parquet", "budget.parquet", "study.json")] \
+            + sorted(Path(__file__).resolve().parent.glob("*.py")):
+        digest.update(path.name.encode() + b"\0")
+        digest.update(path.read_bytes() if path.is_file() else b"(none)")
+    return digest.hexdigest()
+
+
+def _up_to_date_figures(out: Path) -> list[Path] | None:
+    """The figures already made from these very inputs, or None when they must be made."""
+    from scene.images import ImageFileError, read_json
+
+    try:
+        stamp = read_json(out / "figures" / FIGURES_STAMP)
+    except ImageFileError:
+        return None
+    if not isinstance(stamp, dict) or not isinstance(stamp.get("files"), list):
+        return None
+    paths = [Path(p) for p in stamp["files"] if isinstance(p, str)]
+    if stamp.get("inputs") != _figure_inputs(out) or not all(p.is_file() for p in paths):
+        return None
+    return paths
+
+
+def _close_figures() -> None:
+    import sys
+
+    pyplot = sys.modules.get("matplotlib.pyplot")
+    if pyplot is not None:
+        pyplot.close("all")
 
 
 def register(render: typer.Typer, bench: typer.Typer, validate: typer.Typer,
              study: typer.Typer) -> None:
+    from experiments import bench_study
+
+    bench_study.register(bench)
+
     @study.command("run")
     def run(
         name: str = typer.Argument(..., help="a shipped study (smoke, default, paper) or a file"),
@@ -32,6 +82,9 @@ def register(render: typer.Typer, bench: typer.Typer, validate: typer.Typer,
                                          "core; 0: render in this process)"),
         cache: Path = typer.Option(None, "--cache", help="render cache (default OUT/renders)"),
         progress: bool = typer.Option(True, "--progress/--no-progress"),
+        dry_run: bool = typer.Option(False, "--dry-run",
+                                     help="print what is missing and how long it would take; "
+                                          "render and write nothing"),
     ) -> None:
         """Render what is not cached, compare, and write results.parquet / results.csv."""
         from experiments.runner import known_variants, run_study
@@ -43,8 +96,16 @@ def register(render: typer.Typer, bench: typer.Typer, validate: typer.Typer,
             raise ExecutorError("--scheduler needs --executor dask")
         variants = known_variants()
         spec = load_study(name, variants)
+        if dry_run:
+            return _dry_run(spec, out, cache, variants)
+        def announce(plan, needed, cache_dir) -> None:
+            typer.echo(_missing_line(spec, plan, needed, cache_dir))
+            if getattr(spec, "tune", ()):
+                typer.echo(_tuning_line(spec))
+
         summary = run_study(spec, out, executor=executor, workers=workers, scheduler=scheduler,
-                            cache_dir=cache, show_progress=progress, variants=variants)
+                            cache_dir=cache, show_progress=progress, variants=variants,
+                            announce=announce)
         typer.echo(f"study {spec.name}: {summary.renders_done} renders made, "
                    f"{summary.renders_cached} reused; {summary.evaluations_done} comparisons "
                    f"made, {summary.evaluations_cached} reused; {summary.wall_s:.1f} s")
@@ -58,13 +119,48 @@ def register(render: typer.Typer, bench: typer.Typer, validate: typer.Typer,
         for line in flag_lines(summary.table):  # improved variants worse than the seed
             typer.echo(line)
 
+    def _missing_line(spec, plan, needed, cache_dir) -> str:
+        from experiments.estimate import describe, estimate_renders
+
+        guess = estimate_renders([plan.renders[k] for k in needed], cache_dir)
+        return f"study {spec.name}: {describe(guess, len(plan.renders))}"
+
+    def _dry_run(spec, out: Path, cache: Path | None, variants) -> None:
+        from experiments.plan import make_plan
+        from experiments.runner import renders_needed
+
+        plan = make_plan(spec, variants)
+        cache_dir = Path(cache) if cache is not None else Path(out) / "renders"
+        todo, budget_todo, needed = renders_needed(plan, out, cache_dir)
+        typer.echo(_missing_line(spec, plan, needed, cache_dir))
+        typer.echo(f"{len(todo)} of {len(plan.evaluations)} comparisons and "
+                   f"{len(budget_todo)} of {len(plan.budgets)} error budgets to compute "
+                   "(dry run: nothing rendered or written)")
+        if getattr(spec, "tune", ()):  # knobs are fitted by rendering, before the plan
+            typer.echo(_tuning_line(spec))
+
+    def _tuning_line(spec) -> str:
+        return (f"not counted: the tuning of {', '.join(spec.tune)} (up to "
+                f"{spec.tune_evaluations} real-time renders each; tunings already cached are "
+                "reused) and its seed_tuned comparisons")
+
     @study.command("figures")
     def figures(out: Path = typer.Argument(..., help="a study output directory")) -> None:
         """Crops, error maps, sweep plots and the summary table (PDF, PNG, Markdown, LaTeX)."""
-        from experiments.figures import make_figures
+        paths = _up_to_date_figures(out)
+        if paths is not None:
+            typer.echo(f"figures: {len(paths)} files in {out / 'figures'}, up to date "
+                       f"(results and figure code unchanged since they were made)")
+        else:
+            from experiments.figures import make_figures
 
-        paths = make_figures(out)
-        typer.echo(f"figures: {len(paths)} files in {out / 'figures'}")
+            try:
+                paths = make_figures(out)
+            finally:  # a figure left open by a failure stays in memory until the process ends
+                _close_figures()
+            write_json(out / "figures" / FIGURES_STAMP, {"inputs": _figure_inputs(out),
+                                                         "files": [str(p) for p in paths]})
+            typer.echo(f"figures: {len(paths)} files in {out / 'figures'}")
         typer.echo(f"summary table: {out / 'figures' / 'summary.md'} and "
                    f"{out / 'figures' / 'summary.tex'}")
         typer.echo(f"paper table: {out / 'figures' / 'paper.md'} and "

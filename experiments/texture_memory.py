@@ -20,15 +20,12 @@ Example::
 
 from __future__ import annotations
 
-import os
-from pathlib import Path
-
 from scene.errors import UserError
+from scene.memory_budget import MIB, memory_budget
 
 ENV = "WATERBENCH_TEXTURE_MEMORY_MB"
 SCREEN_TARGETS = 16
 SCREEN_DEPTHS = 3
-MIB = 1024 * 1024
 
 
 class TextureMemoryError(UserError):
@@ -49,22 +46,7 @@ def estimate(scene, size) -> dict[str, int]:
 
 
 def budget_bytes() -> int:
-    value = os.environ.get(ENV)
-    if value:
-        try:
-            megabytes = float(value)
-        except ValueError:
-            raise TextureMemoryError(f"{ENV} must be a number of MiB, got {value!r}") from None
-        if not megabytes > 0:
-            raise TextureMemoryError(f"{ENV} must be positive, got {value!r}")
-        return int(megabytes * MIB)
-    try:
-        for line in Path("/proc/meminfo").read_text().splitlines():
-            if line.startswith("MemAvailable:"):
-                return int(line.split()[1]) * 1024 // 2
-    except (OSError, ValueError, IndexError):
-        pass
-    return 4096 * MIB
+    return memory_budget(ENV, 0.5, 4096, TextureMemoryError)
 
 
 def check_fits(scene, size, budget: int | None = None) -> int:

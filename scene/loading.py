@@ -4,8 +4,9 @@ Every key is checked: an unknown key, a wrong type or a value out of range raise
 ``SceneError`` that names the file and the dotted key (``water.waves[1].amplitude``).
 Direction vectors are normalised on load. Bytes that are not UTF-8, a syntax error, a
 duplicate key or runaway nesting are ``SceneError`` too (``scene.tomlfile``), and so are values
-that validate one by one but cannot make a picture: wave troughs below the pool's floor, a
-camera below the floor. A render's ``meta.json`` (``resolved_scene``) loads like a TOML file.
+that validate one by one but cannot make a picture (``scene.renderable``): wave troughs below
+the pool's floor, a camera below the floor, in a solid or under water, a sun below the
+horizon. A render's ``meta.json`` (``resolved_scene``) loads like a TOML file.
 ``to_dict`` and ``dump_toml`` write a scene back so that ``load(dump(scene)) == scene``.
 ``with_overrides`` also takes derived keys that set several fields at once:
 ``camera.distance`` (m) moves the eye along its line of sight.
@@ -25,6 +26,7 @@ import tomli_w
 
 from scene.errors import SceneError
 from scene.model import Scene
+from scene.renderable import check_renderable
 from scene.tomlfile import read_toml
 
 SCENES_DIR = Path(__file__).resolve().parent.parent / "experiments" / "scenes"
@@ -255,21 +257,7 @@ def _check_cross_references(scene: Scene, source: str) -> None:
     for key, name in names:
         if name not in scene.materials:
             raise SceneError(source, key, f"no material named {_show(name)} in [materials]")
-    _check_renderable(scene, source)
-
-
-def _check_renderable(scene: Scene, source: str) -> None:
-    """Values that pass their own ranges but leave nothing to render."""
-    pool, water = scene.pool, scene.water
-    swing = sum(w.amplitude for w in water.waves)  # |W_i| <= A_i
-    if water.waves and water.level - swing <= pool.floor:
-        raise SceneError(source, "water.waves", f"the amplitudes add up to {swing:.6g} m, so "
-                         f"the troughs reach the pool's floor ({pool.floor:.6g} m below a "
-                         f"level of {water.level:.6g} m); use smaller amplitudes")
-    if scene.camera.position[1] <= pool.floor:
-        raise SceneError(source, "camera.position", f"the camera (y = "
-                         f"{scene.camera.position[1]:.6g} m) is at or below pool.floor "
-                         f"({pool.floor:.6g} m), inside the ground; it would see nothing")
+    check_renderable(scene, source)
 
 
 def _show(value) -> str:

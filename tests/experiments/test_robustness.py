@@ -119,15 +119,39 @@ def test_set_overrides_parse_toml_values_and_validate():
             apply_sets(pool, [bad])
 
 
-@pytest.mark.parametrize("override, key", [
-    ({"water.waves.0.amplitude": 1e6}, "water.waves"),
-    ({"camera.position.1": -50.0}, "camera.position"),
-    ({"sun.direction": [0.0, -1.0, 0.2]}, "sun.direction"),
-])
-def test_values_that_cannot_render_are_refused_when_loaded(override, key):
-    with pytest.raises(SceneError) as error:
+REFUSED = [  # pool: 8 m square, floor -1.6 m, deck at 0.15 m 4 m wide, ball r 0.6 at x -1.2
+    ({"water.waves.0.amplitude": 1e6}, "water.waves", "amplitudes"),
+    ({"camera.position.1": -50.0}, "camera.position", "below pool.floor"),
+    ({"camera.position": [0.5, -0.5, 2.0]}, "camera.position", "under water"),
+    ({"camera.position": [0.5, 0.0, 2.0]}, "camera.position", "under water"),  # in the waves
+    ({"camera.position": [6.0, 0.0, 0.0]}, "camera.position", "ground block"),
+    ({"camera.position": [0.0, -1.8, 6.0]}, "camera.position", "below pool.floor"),
+    ({"camera.position": [-1.2, 0.4, 0.5]}, "camera.position", r"inside objects\[0\]"),
+    ({"sun.direction": [0.0, -1.0, 0.2]}, "sun.direction", "horizon"),
+]
+
+
+@pytest.mark.parametrize("override, key, reason", REFUSED)
+def test_values_that_cannot_render_are_refused_when_loaded(override, key, reason):
+    with pytest.raises(SceneError, match=reason) as error:
         with_overrides(load_scene("pool"), override, "--set")
     assert error.value.key == key
+
+
+@pytest.mark.parametrize("position", [[0.5, 0.5, 2.0], [6.0, 0.3, 0.0], [0.0, 1.0, 20.0],
+                                      [-1.2, 1.0, 0.5]])
+def test_cameras_just_clear_of_water_and_solids_are_accepted(position):
+    scene = with_overrides(load_scene("pool"), {"camera.position": position})
+    assert list(scene.camera.position) == position
+
+
+@pytest.mark.parametrize("renderer", ["realtime", "reference"])
+def test_a_camera_under_water_is_one_line_naming_the_key(renderer, tmp_path, capsys):
+    code = main(["render", renderer, "--scene", "pool", "--out", str(tmp_path / "out"),
+                 "--size", "16x16", "--set", "camera.position=[0.5, -0.5, 2.0]"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and len(err) == 1 and "camera.position" in err[0], err
+    assert not (tmp_path / "out" / "meta.json").exists()
 
 
 def test_texture_memory_estimate_refuses_naming_the_knob(monkeypatch):

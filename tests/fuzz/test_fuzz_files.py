@@ -1,30 +1,37 @@
-"""Damaged scene, study and threshold files: exit 0 (still valid) or exit 2 with one line
-naming the file and the key; never a traceback, a hang or a NaN in what was accepted.
+"""Damaged scene, study and threshold files through the command line (``experiments.cli.main``
+in this process): exit 0 (still valid) or exit 2 with one line naming the file and the key;
+never a traceback, a hang or a NaN in what was accepted.
 
-``WATERBENCH_FUZZ=thorough`` runs 1,000 inputs per kind (see tests/conftest.py)."""
+- scene TOML: ``waterbench scene check FILE``;
+- study TOML: ``waterbench study run FILE --out DIR --dry-run`` (plans, renders nothing);
+- thresholds TOML: ``waterbench study check DIR --thresholds FILE`` on a synthetic study's
+  results (exit 1 is a valid file whose bounds the results cross).
+
+``pytest -m slow tests/fuzz`` runs 1,000 inputs per kind (see tests/conftest.py).
+"""
 
 from __future__ import annotations
 
 import math
+import re
+import shutil
 import tempfile
 from pathlib import Path
 
+import pytest
 from hypothesis import given
 from mutations import assert_clean_failure, mutated, run_cli
 
-from experiments.study import load_study
 from experiments.thresholds import THRESHOLDS_PATH, load_thresholds
-from scene.errors import UserError
 from scene.loading import load_scene, shipped_scenes, to_dict
 from tests.fuzz.tally import FUZZ_TALLY
+
+pytestmark = pytest.mark.slow
 
 POOL = shipped_scenes()["pool"].read_bytes()
 SMOKE = (Path("experiments/studies/smoke.toml")).read_bytes()
 THRESHOLDS = THRESHOLDS_PATH.read_bytes()
-VARIANTS = {"geometry": ["seed", "normal_map"], "fresnel": ["seed", "exact", "schlick"],
-            "reflection": ["seed"], "refraction": ["seed", "water_depth", "snell"],
-            "absorption": ["seed", "linear_depth", "beer_lambert"], "caustics": ["seed"],
-            "shadows": ["seed", "pcf"], "composite": ["seed"]}
+ESTIMATE = re.compile(r"^study \S+: \d+ of \d+ renders missing", re.M)
 
 
 def _finite(tree) -> bool:
@@ -42,42 +49,59 @@ def _write(data: bytes, name: str) -> Path:
     return path
 
 
+def assert_names_key(err: str, path: Path) -> None:
+    """The one line reads ``waterbench: error: FILE: KEY: message``."""
+    assert re.search(re.escape(str(path)) + r": [^:\n]+: \S", err), err
+
+
 @given(mutated(POOL))
 def test_damaged_scene_files(data):
     path = _write(data, "scene.toml")
-    code, _out, err = run_cli(["scene", "check", str(path)])
-    FUZZ_TALLY["scene TOML (scene check)"][code] += 1
-    if code == 0:
-        assert _finite(to_dict(load_scene(path)))
-    else:
-        assert_clean_failure(code, err, [path])
-        assert err.count(":") >= 3  # "waterbench: error: FILE: KEY: message"
+    try:
+        code, _out, err = run_cli(["scene", "check", str(path)])
+        FUZZ_TALLY["scene TOML (scene check)"][code] += 1
+        if code == 0:
+            assert _finite(to_dict(load_scene(path)))
+        else:
+            assert_clean_failure(code, err, [path])
+            assert_names_key(err, path)
+    finally:
+        shutil.rmtree(path.parent, ignore_errors=True)
 
 
 @given(mutated(SMOKE))
 def test_damaged_study_files(data):
     path = _write(data, "study.toml")
+    out = path.parent / "out"
     try:
-        study = load_study(path, VARIANTS)
-    except UserError as error:
-        FUZZ_TALLY["study TOML (load_study)"][2] += 1
-        message = str(error)
-        assert "\n" not in message and str(path) in message, message
-        return
-    FUZZ_TALLY["study TOML (load_study)"][0] += 1
-    assert all(_finite(to_dict(scene)) for scene in study.scenes.values())
+        code, stdout, err = run_cli(["study", "run", str(path), "--out", str(out),
+                                     "--dry-run", "--no-progress"])
+        FUZZ_TALLY["study TOML (study run --dry-run)"][code] += 1
+        if code == 0:
+            assert ESTIMATE.search(stdout), stdout
+            assert "nan" not in stdout.lower(), stdout
+            assert not out.exists()  # a dry run writes nothing
+        else:
+            assert_clean_failure(code, err, [path])
+            assert_names_key(err, path)
+    finally:
+        shutil.rmtree(path.parent, ignore_errors=True)
 
 
 @given(mutated(THRESHOLDS))
-def test_damaged_threshold_files(data):
+def test_damaged_threshold_files(study_folder, data):
     path = _write(data, "thresholds.toml")
     try:
-        bounds = load_thresholds(path)
-    except UserError as error:
-        FUZZ_TALLY["thresholds TOML (load_thresholds)"][2] += 1
-        message = str(error)
-        assert "\n" not in message and message.startswith(f"{path}: "), message
-        return
-    FUZZ_TALLY["thresholds TOML (load_thresholds)"][0] += 1
-    assert all(math.isfinite(bound) for _kind, bound in bounds.bounds.values())
-    assert math.isfinite(bounds.margin)
+        code, stdout, err = run_cli(["study", "check", str(study_folder),
+                                     "--thresholds", str(path)])
+        FUZZ_TALLY["thresholds TOML (study check --thresholds)"][code] += 1
+        if code in (0, 1):  # valid: the bounds hold (0) or some are crossed (1)
+            assert re.search(r"^\d+ of \d+ bounds hold", stdout, re.M), stdout
+            bounds = load_thresholds(path)
+            assert all(math.isfinite(bound) for _kind, bound in bounds.bounds.values())
+            assert math.isfinite(bounds.margin)
+        else:
+            assert_clean_failure(code, err, [path])
+            assert_names_key(err, path)
+    finally:
+        shutil.rmtree(path.parent, ignore_errors=True)

@@ -1,40 +1,45 @@
 """Damaged render directories given to ``compare``, and damaged study folders given to
-``study check`` and ``study figures``: exit 2 and one line naming the file (and the channel
-where one is wrong); never a traceback or a NaN score."""
+``study check`` and ``study figures``, through the command line (``experiments.cli.main`` in
+this process): exit 2 and one line naming the file (and the channel or key where one is
+wrong); never a traceback or a NaN score.
+
+Damages: truncated, garbage, bit-flipped or empty EXRs, a header without pixels, a 1x1 image
+among 48x40 ones, missing, extra and foreign channels, NaN and infinite pixels; a
+``meta.json`` that is truncated, not JSON, not an object, or whose recorded scene has a wrong
+type, an unknown key, a NaN or a value other than the ``--set`` asked for; a results table or
+``study.json`` truncated, garbage or empty; a buffer of a cached render the figures read.
+
+``pytest -m slow tests/fuzz`` runs 1,000 inputs per kind (see tests/conftest.py).
+"""
 
 from __future__ import annotations
 
+import json
 import shutil
-import sys
 import tempfile
 from pathlib import Path
 
 import numpy as np
 import OpenEXR
+import pandas as pd
 import pytest
-from hypothesis import given, settings
+from hypothesis import given
 from hypothesis import strategies as st
 from mutations import assert_clean_failure, run_cli
+from study_fixtures import synthetic_buffers
 
+from experiments.effects import EFFECTS
 from tests.fuzz.tally import FUZZ_TALLY
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "experiments"))
-from study_fixtures import synthetic_buffers, write_render_dir  # noqa: E402
+pytestmark = pytest.mark.slow
 
 STEMS = sorted(synthetic_buffers())
 HEADER = {"compression": OpenEXR.ZIP_COMPRESSION, "type": OpenEXR.scanlineimage}
-
-
-@pytest.fixture(scope="module")
-def pristine(tmp_path_factory):
-    root = tmp_path_factory.mktemp("dirs")
-    write_render_dir(root / "rt", synthetic_buffers(offset=0.05, noise=0.01, seed=3))
-    write_render_dir(root / "ref", synthetic_buffers(), "reference", 2000.0)
-    return root
+SET = "water.level=0.0"  # the pool's own value: a pristine meta.json passes the check
 
 
 def _exr(path, channels):
-    with OpenEXR.File(HEADER, channels) as exr:
+    with OpenEXR.File(dict(HEADER), channels) as exr:  # File() fills in the header it gets
         exr.write(str(path))
 
 
@@ -69,65 +74,112 @@ def damage(path: Path, kind: str, n: int) -> str:
         path.write_bytes(b"")
     elif kind == "zero_sized":
         path.write_bytes(data[:8])  # magic and version, no header: no pixels at all
+    elif kind == "one_pixel":  # a readable buffer of another size than the others
+        _exr(path, {"Y": np.ones((1, 1), np.float32)})
     return ""
 
 
+def damage_meta(path: Path, kind: str, n: int) -> str:
+    """Damage a render's ``meta.json``; returns the key the error must name ("" for any)."""
+    data = path.read_bytes()
+    meta = json.loads(data)
+    scene = meta["resolved_scene"]
+    if kind == "truncate":
+        path.write_bytes(data[:n % len(data)])
+        return ""
+    if kind == "garbage":
+        path.write_bytes(np.random.default_rng(n).bytes(1 + n % 2000))
+        return ""
+    if kind == "not_an_object":
+        path.write_text("[1, 2, 3]")
+        return ""
+    if kind == "no_scene":
+        del meta["resolved_scene"]
+        key = "resolved_scene"
+    elif kind == "wrong_type":
+        scene["camera"]["fov_deg"] = ["wide", "text", None, {}][n % 4]
+        key = "camera.fov_deg"
+    elif kind == "unknown_key":
+        scene["water"]["bogus"] = n
+        key = "water.bogus"
+    elif kind == "nan":  # json writes the token NaN, which Python's reader accepts
+        scene["sun"]["irradiance"] = [float("nan"), float("inf"), -float("inf")][n % 3:] + \
+            [1.0] * (n % 3)
+        key = "sun.irradiance"
+    else:  # other_value: a valid scene, but not rendered with the --set asked for
+        scene["water"]["level"] = 0.01 + (n % 10) * 0.01
+        key = "water.level"
+    path.write_text(json.dumps(meta))
+    return key
+
+
 KINDS = ["truncate", "garbage", "flip_bytes", "extra_channel", "missing_channel",
-         "foreign_channel", "nan", "empty", "zero_sized"]
+         "foreign_channel", "nan", "empty", "zero_sized", "one_pixel"]
+META_KINDS = ["truncate", "garbage", "not_an_object", "no_scene", "wrong_type", "unknown_key",
+              "nan", "other_value"]
 
 
-@given(kind=st.sampled_from(KINDS), stem=st.sampled_from(STEMS), side=st.sampled_from(["rt",
-                                                                                      "ref"]),
+@given(kind=st.sampled_from(KINDS + [f"meta:{k}" for k in META_KINDS]),
+       stem=st.sampled_from(STEMS), side=st.sampled_from(["rt", "ref"]),
        n=st.integers(0, 100_000))
-def test_damaged_buffers_given_to_compare(pristine, kind, stem, side, n):
+def test_damaged_render_dirs_given_to_compare(pristine_dirs, kind, stem, side, n):
     work = Path(tempfile.mkdtemp(prefix="fuzz-dirs-"))
     try:
         for name in ("rt", "ref"):
-            shutil.copytree(pristine / name, work / name)
-        target = work / side / f"{stem}.exr"
-        must_name = damage(target, kind, n)
-        code, out, err = run_cli(["compare", str(work / "rt"), str(work / "ref"), "--json"])
+            shutil.copytree(pristine_dirs / name, work / name)
+        if kind.startswith("meta:"):
+            target = work / side / "meta.json"
+            must_name = damage_meta(target, kind[5:], n)
+        else:
+            target = work / side / f"{stem}.exr"
+            must_name = damage(target, kind, n)
+        code, out, err = run_cli(["compare", str(work / "rt"), str(work / "ref"), "--json",
+                                  "--set", SET])
         FUZZ_TALLY["render dirs (compare)"][code] += 1
         if code == 0:  # flipped bytes inside compressed data can still decode
             assert kind == "flip_bytes", (kind, out)
-            assert "NaN" not in out
+            scores = json.loads(out)["scores"]
+            assert scores and all(r["score"] is not None for r in scores), out  # null: a NaN
             return
-        assert_clean_failure(code, err, [target, work / side])
+        names = [target, work / side] + ([work / "rt", work / "ref"] if kind == "one_pixel"
+                                         else [])
+        assert_clean_failure(code, err, names)
         if must_name:
             assert must_name in err, err
+        elif not kind.startswith("meta:") and kind in ("extra_channel", "missing_channel",
+                                                        "foreign_channel", "nan"):
+            assert "channel" in err, err
     finally:
         shutil.rmtree(work, ignore_errors=True)
 
 
-@pytest.fixture(scope="module")
-def study_folder(tmp_path_factory):
-    from study_fixtures import STUDY, VARIANTS, fill_cache
-
-    from experiments.plan import make_plan
-    from experiments.runner import run_study
-    from experiments.study import study_from_dict
-
-    out = tmp_path_factory.mktemp("study") / "out"
-    study = study_from_dict(dict(STUDY), "synthetic.toml", known_variants=VARIANTS)
-    fill_cache(make_plan(study, VARIANTS), out / "renders")
-    run_study(study, out, workers=0, show_progress=False, variants=VARIANTS)
-    return out
+FOLDER_FILES = ["results.parquet", "study.json", "a render buffer"]
 
 
-FOLDER_FILES = ["results.parquet", "study.json"]
+def _first_crop_buffer(out: Path) -> Path:
+    """A buffer the figures read first: the first effect's buffer in the seed baseline's
+    real-time render (``experiments.figures.crops_figure``)."""
+    table = pd.read_parquet(out / "results.parquet")
+    effect = next(e for e in EFFECTS if e in set(table.effect))
+    row = table[(table.effect == effect) & (table.variant == "seed")
+                & (table.parameter == "")].iloc[0]
+    return out / "renders" / f"realtime-{row.realtime_hash}" / f"{EFFECTS[effect].buffer}.exr"
 
 
+@pytest.mark.parametrize("command", ["check", "figures"])
 @given(name=st.sampled_from(FOLDER_FILES), kind=st.sampled_from(["truncate", "garbage",
                                                                  "empty", "json_list"]),
-       n=st.integers(0, 100_000), command=st.sampled_from(["check", "figures"]))
-@settings(max_examples=12)
-def test_damaged_study_folders(study_folder, name, kind, n, command):
-    if command == "check" and name == "study.json":
+       n=st.integers(0, 100_000))
+def test_damaged_study_folders(study_folder, command, name, kind, n):
+    if command == "check" and name != "results.parquet":
         name = "results.parquet"  # `study check` reads only the results
     work = Path(tempfile.mkdtemp(prefix="fuzz-study-")) / "out"
     try:
-        shutil.copytree(study_folder, work, ignore=shutil.ignore_patterns("renders"))
-        target = work / name
+        shutil.copytree(study_folder, work)
+        info = json.loads((work / "study.json").read_text())
+        info["cache_dir"] = str(work / "renders")  # the copy's own cached renders
+        (work / "study.json").write_text(json.dumps(info))
+        target = _first_crop_buffer(work) if name == "a render buffer" else work / name
         data = target.read_bytes()
         if kind == "truncate":
             target.write_bytes(data[:n % len(data)])
