@@ -7,7 +7,9 @@ Two kinds of rows, per scene of a study with ``budget = true``, at the scene's o
   (that effect alone at its ``best`` variant, ``realtime.presets``; effects whose best is the
   seed are left out) and ``best`` (every effect at best), each with its warm frame time and
   the ratio to the seed's. These are ordinary cached real-time renders: a single-effect one
-  has the same cache key as the study's render of that variant.
+  has the same cache key as the study's render of that variant. A study with ``tune`` adds
+  ``seed_tuned`` after ``seed``: every effect seed, with every tuned effect's knobs at their
+  tuned values (``experiments.tune_study``); its fall is what the settings alone buy.
 - ``oracle``: the seed's composite recomputed by the composite twin (``oracle:none``, which
   equals the seed's final image where the twin is exact), and with one water-surface term
   (``oracle:fresnel``, ``oracle:reflection``, ``oracle:refraction``, ``oracle:absorption``) or
@@ -100,14 +102,25 @@ def upgrade_configurations(known_variants: dict[str, list[str]]) -> list[tuple[s
 
 
 def budget_job(study, label: str, scene, size, refs: list[str], add,
-               known_variants: dict[str, list[str]]) -> BudgetJob:
+               known_variants: dict[str, list[str]], tuned_knobs: dict | None = None
+               ) -> BudgetJob:
     """The budget of one scene; ``add(spec, label)`` registers a render with the plan and
-    returns its key (the plan's own, so that identical renders are shared)."""
+    returns its key (the plan's own, so that identical renders are shared); ``tuned_knobs``
+    (``realtime`` knob -> value) adds the ``seed_tuned`` configuration."""
     keys = []
     for name, variants in upgrade_configurations(known_variants):
         spec = render_spec("realtime", scene, size,
                            {"variants": variants, "geometry": study.geometry})
         keys.append((name, add(spec, label if name == SEED else f"{label} {name}")))
+        if name == SEED and tuned_knobs:
+            from experiments.tune_study import TUNED_VARIANT
+            from experiments.tuning_knobs import overrides_of
+            from scene.loading import with_overrides
+
+            tuned = with_overrides(scene, overrides_of(tuned_knobs), "tuned knobs")
+            spec = render_spec("realtime", tuned, size,
+                               {"variants": variants, "geometry": study.geometry})
+            keys.append((TUNED_VARIANT, add(spec, f"{label} {TUNED_VARIANT}")))
     water_colour = tuple(float(c) for c in scene.realtime.water_colour)
     ior = float(scene.water.ior)
     key = content_key([study.name, label, "budget", keys, refs, water_colour, ior,

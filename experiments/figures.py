@@ -32,6 +32,7 @@ from experiments.plan import PRESET_LABEL
 from experiments.results import read_results
 from experiments.sweep_figures import sweep_figure
 from experiments.tables import summary_table, to_latex, to_markdown
+from experiments.tune_study import read_tuning_summary
 from scene.errors import UserError
 from scene.images import atomic_write, read_json, tonemap, write_text
 
@@ -51,7 +52,7 @@ def make_figures(out_dir) -> list[Path]:
     figures_dir = out_dir / "figures"
     figures_dir.mkdir(parents=True, exist_ok=True)
     written = []
-    summary = summary_table(table)
+    summary = summary_table(table, read_tuning_summary(out_dir))  # seed_tuned: fitted where
     cells = paper_cells(table)
     for name, text in (("summary.md", to_markdown(summary)), ("summary.tex", to_latex(summary)),
                        ("paper.md", to_paper_markdown(cells)),
@@ -148,18 +149,25 @@ def crops_figure(table: pd.DataFrame, effect_name: str, cache_dir: Path):
     stems = {effect.buffer} | ({effect.mask} if effect.mask else set())
     if effect.kind == "geometry":
         stems |= {"normal"}
+    # Every buffer is read before the figure exists, so that a damaged render leaves no
+    # figure open behind its error.
+    loaded = []
+    for row in rows:
+        test = load_buffers(cache_dir / f"realtime-{row.realtime_hash}", stems)
+        reference = load_buffers(cache_dir / f"reference-{row.reference_hash}", stems)
+        improved = None
+        if row.scene in best:
+            improved = load_buffers(cache_dir / f"realtime-{best[row.scene].realtime_hash}", stems)
+        loaded.append((row, test, reference, improved))
     columns = 4 if best else 3
     figure, axes = plt.subplots(len(rows), columns, figsize=(2.35 * columns, 2.4 * len(rows)),
                                 squeeze=False)
-    for i, row in enumerate(rows):
-        test = load_buffers(cache_dir / f"realtime-{row.realtime_hash}", stems)
-        reference = load_buffers(cache_dir / f"reference-{row.reference_hash}", stems)
+    for i, (row, test, reference, improved) in enumerate(loaded):
         a, b, error, label, mask = display_and_error(effect_name, test, reference)
         ys, xs = crop_box(mask, error.shape)
         panels = [(axes[i, 0], a, "real-time seed"), (axes[i, 1], b, "reference")]
-        if row.scene in best:
+        if improved is not None:
             other = best[row.scene]
-            improved = load_buffers(cache_dir / f"realtime-{other.realtime_hash}", stems)
             shown_best = display_and_error(effect_name, improved, reference)[0]
             panels.append((axes[i, 3], shown_best,
                            f"best preset ({other.metric} {other.score:.3g})"))

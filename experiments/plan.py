@@ -4,9 +4,12 @@ For every scene and every *point* (the baseline, then each value of each sweep, 
 at a time) the plan holds one real-time render per variant set (all ``seed``, plus one per
 non-seed variant of an effect, which changes only that effect, plus one per preset the study
 names, ``variant = "preset:<name>"`` on every effect) and two reference renders
-(the study's two seeds). Each evaluation compares one effect of one real-time render with the
-first reference seed, and the second seed with the first (the noise floor). Renders shared
-between evaluations (e.g. the reference when only ``realtime.*`` knobs are swept) appear once.
+(the study's two seeds). With ``tuned`` (``experiments.tune_study.study_tunings``), each
+tuned effect's baseline also gets a ``seed_tuned`` evaluation: the all-seed render with that
+effect's knobs at their tuned values. Each evaluation compares one effect of one real-time
+render with the first reference seed, and the second seed with the first (the noise
+floor). Renders shared between evaluations (e.g. the reference when only ``realtime.*``
+knobs are swept) appear once.
 
 Example::
 
@@ -71,8 +74,10 @@ def points(study: Study, label: str):
                    with_overrides(scene, {sweep.parameter: value}, study.source), sweep.effects)
 
 
-def make_plan(study: Study, known_variants: dict[str, list[str]]) -> Plan:
-    """``known_variants`` is ``realtime.effect_variants()``: the effects that take a variant."""
+def make_plan(study: Study, known_variants: dict[str, list[str]],
+              tuned: dict | None = None) -> Plan:
+    """``known_variants`` is ``realtime.effect_variants()``: the effects that take a variant;
+    ``tuned`` maps (scene label, effect) to a ``TuneResult`` (seed_tuned rows)."""
     renders: dict[str, dict] = {}
     evaluations: list[Evaluation] = []
     budgets = []
@@ -90,8 +95,11 @@ def make_plan(study: Study, known_variants: dict[str, list[str]]) -> Plan:
             refs = [add(render_spec("reference", scene, size,
                                     {"quality": study.quality, "seed": seed}),
                         f"{where} seed {seed}") for seed in study.seeds]
+            tuned_here = {effect: tuned[label, effect].knobs_tuned for effect in study.tune
+                          if parameter == BASELINE and (label, effect) in (tuned or {})}
             if study.budget and parameter == BASELINE:
-                budgets.append(budget_job(study, label, scene, size, refs, add, known_variants))
+                budgets.append(budget_job(study, label, scene, size, refs, add, known_variants,
+                                          tuned_knobs(tuned_here)))
             for effect in effects:
                 for variant in study.variants[effect] + tuple(PRESET_LABEL + name
                                                               for name in study.presets):
@@ -106,7 +114,33 @@ def make_plan(study: Study, known_variants: dict[str, list[str]]) -> Plan:
                                        rt, refs, metrics, metrics_code])
                     evaluations.append(Evaluation(study.name, label, effect, variant, parameter,
                                                   value, metrics, rt, refs[0], refs[1], key))
+                if effect in tuned_here:
+                    evaluations.append(tuned_evaluation(study, label, effect, scene, size,
+                                                        tuned_here[effect], seed_variants,
+                                                        refs, add, metrics_code))
     return Plan(study, renders, tuple(evaluations), tuple(budgets))
+
+
+def tuned_knobs(by_effect: dict) -> dict:
+    """One knob dict from every tuned effect's knobs (each effect has knobs of its own)."""
+    return {name: value for knobs in by_effect.values() for name, value in knobs.items()}
+
+
+def tuned_evaluation(study, label, effect, scene, size, knobs, seed_variants, refs, add,
+                     metrics_code) -> Evaluation:
+    """The ``seed_tuned`` evaluation of one effect: the all-seed render with its knobs."""
+    from experiments.tune_study import TUNED_VARIANT
+    from experiments.tuning_knobs import overrides_of
+
+    tuned_scene = with_overrides(scene, overrides_of(knobs), f"{study.source}: tuned knobs")
+    rt = add(render_spec("realtime", tuned_scene, size,
+                         {"variants": dict(seed_variants), "geometry": study.geometry}),
+             f"{label} {effect} {TUNED_VARIANT}")
+    metrics = study.metrics[effect]
+    key = content_key([study.name, label, effect, TUNED_VARIANT, BASELINE, "", rt, refs,
+                       metrics, metrics_code])
+    return Evaluation(study.name, label, effect, TUNED_VARIANT, BASELINE, "", metrics, rt,
+                      refs[0], refs[1], key)
 
 
 def configuration(variant: str, effect: str, seed_variants: dict[str, str]) -> dict[str, str]:

@@ -8,11 +8,13 @@ Layout of an output directory ``OUT``::
     OUT/results.parquet, .csv     every row of the current plan (rewritten atomically)
     OUT/budget_rows/<key>.json    one scene's error budget (``experiments.budget``)
     OUT/budget.parquet, .csv      the budget rows of the current plan, when the study asks
+    OUT/tuning.json               the seed_tuned knobs per scene and effect (study ``tune``)
 
 One run at a time holds ``OUT/.lock`` (``experiments.lock.StudyLock``: the owner's pid and
 host; a second ``study run`` on the same folder fails at once naming it, and a lock left by a
 killed run is recovered). Before anything renders, every real-time render is checked against
-the texture-memory budget (``experiments.texture_memory``).
+the texture-memory budget (``experiments.texture_memory``) and every reference render against
+the reference's memory estimate (``reference.memory``).
 
 Re-running computes only what changed: a render whose key exists is reused and an evaluation
 whose rows exist is not recomputed. An interruption (Ctrl-C) keeps every finished render and
@@ -66,16 +68,19 @@ def known_variants() -> dict[str, list[str]]:
 
 def run_study(study: Study, out_dir, *, executor: str = "local", workers: int | None = None,
               scheduler: str | None = None, cache_dir=None, show_progress: bool = True,
-              variants: dict[str, list[str]] | None = None) -> RunSummary:
+              variants: dict[str, list[str]] | None = None, announce=None) -> RunSummary:
+    """``announce(plan, missing render keys, cache_dir)``, when given, is called once the
+    plan is made and before anything renders (tuning included: that plan has no seed_tuned
+    comparisons yet)."""
     Path(out_dir).mkdir(parents=True, exist_ok=True)
     with StudyLock(out_dir):
         return _run_study(study, out_dir, executor=executor, workers=workers,
                           scheduler=scheduler, cache_dir=cache_dir, show_progress=show_progress,
-                          variants=variants)
+                          variants=variants, announce=announce)
 
 
 def _run_study(study: Study, out_dir, *, executor, workers, scheduler, cache_dir,
-               show_progress, variants) -> RunSummary:
+               show_progress, variants, announce) -> RunSummary:
     start = time.perf_counter()
     out_dir = Path(out_dir)
     cache_dir = Path(cache_dir) if cache_dir is not None else out_dir / "renders"
@@ -87,23 +92,26 @@ def _run_study(study: Study, out_dir, *, executor, workers, scheduler, cache_dir
             tmp.unlink(missing_ok=True)
     write_json(out_dir / "study.json", {"name": study.name, "source": study.source,
                                         "cache_dir": str(cache_dir.resolve())})
-    plan = make_plan(study, variants if variants is not None else known_variants())
-    todo = [e for e in plan.evaluations if not results.has_rows(out_dir, e.key)]
-    budget_todo = [b for b in plan.budgets if not budget.has_rows(out_dir, b.key)]
+    from experiments.tune_study import study_tunings, write_tuning_summary
+
+    known = variants if variants is not None else known_variants()
+    if announce is not None:  # e.g. how many renders are missing: said before tuning renders
+        untuned = make_plan(study, known)
+        announce(untuned, renders_needed(untuned, out_dir, cache_dir)[2], cache_dir)
+    tunings = study_tunings(study, cache_dir, show_progress)  # seed_tuned knobs, cached
+    write_tuning_summary(out_dir, tunings)
+    plan = make_plan(study, known, tunings)
+    todo, budget_todo, needed = renders_needed(plan, out_dir, cache_dir)
     budgets_missing = len(budget_todo)
-    needed = []
-    for evaluation in todo:
-        for key in (evaluation.reference, evaluation.noise, evaluation.realtime):
-            if key not in needed and not is_cached(cache_dir, plan.renders[key]):
-                needed.append(key)
-    for key in [k for job in budget_todo for k in job.renders]:
-        if key not in needed and not is_cached(cache_dir, plan.renders[key]):
-            needed.append(key)
     cached = len(({k for e in plan.evaluations for k in (e.reference, e.noise, e.realtime)}
                   | {k for job in plan.budgets for k in job.renders}) - set(needed))
     for key in needed:  # refuse what would not fit before rendering anything
         if plan.renders[key]["renderer"] == "realtime":
             check_spec_fits(plan.renders[key])
+        else:
+            from reference.memory import check_spec_fits as check_reference_fits
+
+            check_reference_fits(plan.renders[key])
     ready = {k for k in plan.renders if k not in needed}
     waiting = list(todo)
     evaluated = 0
@@ -143,6 +151,22 @@ def _run_study(study: Study, out_dir, *, executor, workers, scheduler, cache_dir
     return RunSummary(out_dir, cache_dir, table, len(needed), cached, evaluated,
                       len(plan.evaluations) - len(todo), time.perf_counter() - start,
                       budgets_missing - len(budget_todo))
+
+
+def renders_needed(plan: Plan, out_dir, cache_dir):
+    """(evaluations without rows, budgets without rows, keys of the renders they need that
+    are not cached) for the plan in ``out_dir``."""
+    todo = [e for e in plan.evaluations if not results.has_rows(out_dir, e.key)]
+    budget_todo = [b for b in plan.budgets if not budget.has_rows(out_dir, b.key)]
+    needed = []
+    for evaluation in todo:
+        for key in (evaluation.reference, evaluation.noise, evaluation.realtime):
+            if key not in needed and not is_cached(cache_dir, plan.renders[key]):
+                needed.append(key)
+    for key in [k for job in budget_todo for k in job.renders]:
+        if key not in needed and not is_cached(cache_dir, plan.renders[key]):
+            needed.append(key)
+    return todo, budget_todo, needed
 
 
 def collect(plan: Plan, out_dir) -> pd.DataFrame:

@@ -17,6 +17,10 @@ file and the dotted key, which the command line prints as one line with exit sta
                                       # (realtime.presets), rows with variant "preset:best"
     budget = true                     # the error budget per scene (experiments.budget);
                                       # default false
+    tune = ["absorption", "shadows"]  # seed_tuned rows: knobs tuned per scene and effect
+                                      # (experiments.tune_study); effects with knobs only
+    tune_on = "pool"                  # optional: fit on this scene, evaluate on every one
+    tune_evaluations = 150            # real-time renders per tune (default 150)
 
     [variants]                        # real-time variants per effect; default ["seed"]
     fresnel = ["seed", "schlick"]
@@ -50,7 +54,8 @@ STUDIES_DIR = Path(__file__).resolve().parent / "studies"
 QUALITIES = ("preview", "standard", "paper")
 GEOMETRIES = ("auto", "tessellation", "grid")
 _KEYS = {"name", "description", "scenes", "effects", "size", "quality", "seeds", "geometry",
-         "metrics", "overrides", "variants", "sweeps", "budget", "presets"}
+         "metrics", "overrides", "variants", "sweeps", "budget", "presets", "tune",
+         "tune_on", "tune_evaluations"}
 _SWEEP_KEYS = {"parameter", "values", "effects", "scenes"}
 
 
@@ -86,6 +91,9 @@ class Study:
     metrics: dict[str, tuple[str, ...]]  # effect -> metrics computed
     budget: bool = False  # compute the error budget (experiments.budget)
     presets: tuple[str, ...] = ()  # realtime.presets measured on every effect, besides seed
+    tune: tuple[str, ...] = ()  # effects whose seed knobs are tuned (seed_tuned rows)
+    tune_on: str = ""  # the scene the knobs are fitted on ("": each scene on itself)
+    tune_evaluations: int = 150
 
     def scene_size(self, label: str) -> tuple[int, int]:
         return self.size or tuple(self.scenes[label].camera.resolution)
@@ -160,10 +168,14 @@ def study_from_dict(data: dict, source: str = "<study>", base_dir: Path | None =
     metrics = _metrics(data.get("metrics"), effects, fail)
     budget = _typed(data.get("budget", False), bool, "budget", fail)
     presets = _presets(data.get("presets", []), fail)
+    from experiments.tune_study import parse_tune_keys
+
+    tune, tune_on, tune_evaluations = parse_tune_keys(data, effects, scenes, fail)
     sweeps = tuple(_sweep(s, i, scenes, effects, overrides, source, fail)
                    for i, s in enumerate(_typed(data.get("sweeps", []), list, "sweeps", fail)))
     return Study(name, description, source, scenes, tuple(effects), variants, sweeps, size,
-                 quality, (seeds[0], seeds[1]), geometry, metrics, budget, presets)
+                 quality, (seeds[0], seeds[1]), geometry, metrics, budget, presets, tune,
+                 tune_on, tune_evaluations)
 
 
 def _presets(names, fail) -> tuple[str, ...]:

@@ -24,6 +24,7 @@ from experiments.metrics import METRICS
 
 UNRESOLVED_MARK = "*"
 WORSE_MARK = flags.WORSE_MARK
+TUNED_VARIANT = "seed_tuned"  # experiments.tune_study: the seed at its tuned knobs
 NOTE = (f"Scores at each scene's own settings; {UNRESOLVED_MARK} marks a score within the "
         f"reference's seed-to-seed noise floor; {flags.NOTE}")
 
@@ -65,7 +66,9 @@ def worse_flags(rows: pd.DataFrame) -> pd.Series:
     return flags.worse_than_seed(rows)
 
 
-def summary_table(results: pd.DataFrame) -> pd.DataFrame:
+def summary_table(results: pd.DataFrame, tuning: list[dict] | None = None) -> pd.DataFrame:
+    """``tuning`` (``OUT/tuning.json``) adds to the note where the ``seed_tuned`` knobs were
+    fitted (``table.attrs["note"]``, which ``to_markdown`` and ``to_latex`` print)."""
     rows = results[results.parameter == ""]
     metric_order = [m for m in METRICS if m in set(rows.metric)]
     cells = rows.assign(cell=[format_score(s, r, w) for s, r, w in zip(
@@ -78,8 +81,13 @@ def summary_table(results: pd.DataFrame) -> pd.DataFrame:
     effect_order = {name: i for i, name in enumerate(EFFECTS)}
     order = sorted(range(len(table)), key=lambda i: (
         table.scene[i], effect_order.get(table.effect[i], 99), table.variant[i] != "seed",
-        table.variant[i]))
-    return table.iloc[order].reset_index(drop=True)
+        table.variant[i] != TUNED_VARIANT, table.variant[i]))
+    table = table.iloc[order].reset_index(drop=True)
+    if tuning and (table.variant == TUNED_VARIANT).any():
+        from experiments.tune_study import tuning_note
+
+        table.attrs["note"] = tuning_note(tuning)
+    return table
 
 
 def to_markdown(table: pd.DataFrame) -> str:
@@ -87,7 +95,7 @@ def to_markdown(table: pd.DataFrame) -> str:
     lines = ["| " + " | ".join(header) + " |", "|" + "|".join("---" for _ in header) + "|"]
     for row in table.itertuples(index=False):
         lines.append("| " + " | ".join(str(v) for v in row) + " |")
-    return "\n".join(lines) + f"\n\n{NOTE}\n"
+    return "\n".join(lines) + f"\n\n{_note(table)}\n"
 
 
 def latex_cell(value) -> str:
@@ -101,4 +109,9 @@ def to_latex(table: pd.DataFrame) -> str:
     escaped = escaped.map(latex_cell)
     body = escaped.to_latex(index=False, escape=False, column_format="lll" + "r" * (
         len(table.columns) - 3))
-    return f"% {NOTE}\n% Needs \\usepackage{{booktabs}}.\n{body}"
+    return f"% {_note(table)}\n% Needs \\usepackage{{booktabs}}.\n{body}"
+
+
+def _note(table: pd.DataFrame) -> str:
+    extra = table.attrs.get("note", "")
+    return f"{NOTE} {extra}" if extra else NOTE
