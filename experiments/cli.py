@@ -26,10 +26,19 @@ for group, name in ((scene_app, "scene"), (render_app, "render"), (bench_app, "b
 
 
 def _register_commands() -> None:
-    from experiments import commands_compare, commands_scene
+    from experiments import (
+        commands_compare,
+        commands_scene,
+        commands_tune,
+        commands_video,
+        commands_view,
+    )
 
     commands_scene.register(app, scene_app)
     commands_compare.register(app)
+    commands_video.register(app)
+    commands_tune.register(app)
+    commands_view.register(app)
     for module_name in ("commands_realtime", "commands_reference", "commands_study"):
         try:
             module = __import__(f"experiments.{module_name}", fromlist=["register"])

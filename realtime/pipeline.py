@@ -5,10 +5,12 @@ Passes run in this order (each declares the textures it reads and writes): water
 (grid path: displaced vertices) -> shadow map -> caustic map -> photon caustics (only with
 ``area_ratio`` caustics, which leave the caustic map undrawn) -> reflection -> refraction ->
 water depth -> final.
-The water grid's triangles are a pixel or two each, so the water is rasterised only to find the
-surface point behind each texel (caustic map) or pixel (water depth), and full-screen draws
-shade those points once each (caustic map, final); the refraction pass shades only the nearest
-solid per pixel (after a depth pre-pass).
+The water grid's triangles are a pixel or two each, and a software rasteriser spends nearly all
+of a grid draw setting them up; so on the grid path the surface point behind each texel
+(caustic map) or pixel (water depth) is found by tracing a ray through the displaced grid's own
+triangles (``passes/water_trace.py``), and the tessellation path rasterises the patches. Full-
+screen draws then shade those points once each (caustic map, final); the refraction pass shades
+only the nearest solid per pixel (after a depth pre-pass).
 On a hardware GL the times come from GL timer queries; on software rasterisers (whose timer
 queries return nothing useful) from the CPU clock around ``ctx.finish()``.
 
@@ -26,7 +28,7 @@ import time
 import numpy as np
 
 from realtime.context import is_software
-from realtime.gpu_scene import GpuScene
+from realtime.gpu_scene import GpuScene, wave_uniforms
 from realtime.passes import (
     CausticMapPass,
     FinalPass,
@@ -125,6 +127,18 @@ class Pipeline:
         self.ctx.finish()
         timings["total"] = (time.perf_counter() - start) * 1e3
         return timings
+
+    def update_view(self, scene) -> None:
+        """Take ``scene``'s camera and ``water.time`` for the next ``render`` (its meshes,
+        materials and knobs must be those the pipeline was built with): the wave uniforms and
+        the camera matrices are recomputed, nothing is rebuilt."""
+        self.gpu.scene = scene
+        self.gpu.uniforms.update(wave_uniforms(scene.water))
+        if getattr(self, "_solid_positions", None) is None:
+            vertices = np.frombuffer(self.gpu.solid_vbo.read(), np.float32).reshape(-1, 9)
+            self._solid_positions = vertices[:, :3].astype(np.float64)
+        self.frame.matrices.update(frame_matrices(scene, self.frame.size,
+                                                  self._solid_positions))
 
     def release(self) -> None:
         self.frame.release()
