@@ -32,6 +32,7 @@ def cluster(tmp_path):
     log = tmp_path / "renders.log"
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                       dashboard_address=None) as local, Client(local) as client:
+        client.wait_for_workers(2)  # a worker not yet registered would get no render
         client.register_plugin(counting_renderers.CountingRenderers(str(log)))
         yield local.scheduler_address, log
 
