@@ -56,14 +56,6 @@ def _up_to_date_figures(out: Path) -> list[Path] | None:
     return paths
 
 
-def _close_figures() -> None:
-    import sys
-
-    pyplot = sys.modules.get("matplotlib.pyplot")
-    if pyplot is not None:
-        pyplot.close("all")
-
-
 def register(render: typer.Typer, bench: typer.Typer, validate: typer.Typer,
              study: typer.Typer) -> None:
     from experiments import bench_study
@@ -154,10 +146,7 @@ def register(render: typer.Typer, bench: typer.Typer, validate: typer.Typer,
         else:
             from experiments.figures import make_figures
 
-            try:
-                paths = make_figures(out)
-            finally:  # a figure left open by a failure stays in memory until the process ends
-                _close_figures()
+            paths = make_figures(out)
             write_json(out / "figures" / FIGURES_STAMP, {"inputs": _figure_inputs(out),
                                                          "files": [str(p) for p in paths]})
             typer.echo(f"figures: {len(paths)} files in {out / 'figures'}")

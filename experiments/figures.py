@@ -46,7 +46,15 @@ def make_figures(out_dir) -> list[Path]:
 
     matplotlib.use("Agg")
     matplotlib.rcParams.update({"pdf.fonttype": 42, "ps.fonttype": 42, "font.size": 8})
-    out_dir = Path(out_dir)
+    import matplotlib.pyplot as plt
+
+    try:
+        return _make_figures(Path(out_dir))
+    finally:  # a figure that a failure left open would stay in memory until the process ends
+        plt.close("all")
+
+
+def _make_figures(out_dir: Path) -> list[Path]:
     table = read_results(out_dir)
     cache_dir = _cache_dir(out_dir)
     figures_dir = out_dir / "figures"
@@ -90,12 +98,14 @@ def save_figure(figure, stem: Path) -> list[Path]:
     import matplotlib.pyplot as plt
 
     paths = []
-    for suffix in (".pdf", ".png"):
-        path = stem.with_suffix(suffix)
-        atomic_write(path, lambda tmp, s=suffix: figure.savefig(tmp, format=s[1:], dpi=150,
-                                                            bbox_inches="tight"))
-        paths.append(path)
-    plt.close(figure)
+    try:
+        for suffix in (".pdf", ".png"):
+            path = stem.with_suffix(suffix)
+            atomic_write(path, lambda tmp, s=suffix: figure.savefig(tmp, format=s[1:], dpi=150,
+                                                                bbox_inches="tight"))
+            paths.append(path)
+    finally:
+        plt.close(figure)
     return paths
 
 

@@ -95,12 +95,13 @@ def _run_study(study: Study, out_dir, *, executor, workers, scheduler, cache_dir
     from experiments.tune_study import study_tunings, write_tuning_summary
 
     known = variants if variants is not None else known_variants()
+    plan = make_plan(study, known)
     if announce is not None:  # e.g. how many renders are missing: said before tuning renders
-        untuned = make_plan(study, known)
-        announce(untuned, renders_needed(untuned, out_dir, cache_dir)[2], cache_dir)
+        announce(plan, renders_needed(plan, out_dir, cache_dir)[2], cache_dir)
     tunings = study_tunings(study, cache_dir, show_progress)  # seed_tuned knobs, cached
     write_tuning_summary(out_dir, tunings)
-    plan = make_plan(study, known, tunings)
+    if tunings:  # the seed_tuned comparisons join the plan
+        plan = make_plan(study, known, tunings)
     todo, budget_todo, needed = renders_needed(plan, out_dir, cache_dir)
     budgets_missing = len(budget_todo)
     cached = len(({k for e in plan.evaluations for k in (e.reference, e.noise, e.realtime)}

@@ -97,9 +97,10 @@ class Pipeline:
     def __init__(self, ctx, scene, size, variants: dict[str, str], geometry: str):
         self.ctx = ctx
         self.gpu = GpuScene(ctx, scene, geometry)
-        positions = np.frombuffer(self.gpu.solid_vbo.read(), np.float32).reshape(-1, 9)[:, :3]
+        vertices = np.frombuffer(self.gpu.solid_vbo.read(), np.float32).reshape(-1, 9)
+        self.solid_positions = vertices[:, :3].astype(np.float64)  # the camera's depth range
         self.frame = Frame(ctx, self.gpu, variants, tuple(size),
-                           frame_matrices(scene, size, positions.astype(np.float64)))
+                           frame_matrices(scene, size, self.solid_positions))
         self.passes = [cls() for cls in PASSES if cls.used(variants)]
         check_order(self.passes)
         for p in self.passes:
@@ -134,11 +135,7 @@ class Pipeline:
         the camera matrices are recomputed, nothing is rebuilt."""
         self.gpu.scene = scene
         self.gpu.uniforms.update(wave_uniforms(scene.water))
-        if getattr(self, "_solid_positions", None) is None:
-            vertices = np.frombuffer(self.gpu.solid_vbo.read(), np.float32).reshape(-1, 9)
-            self._solid_positions = vertices[:, :3].astype(np.float64)
-        self.frame.matrices.update(frame_matrices(scene, self.frame.size,
-                                                  self._solid_positions))
+        self.frame.matrices.update(frame_matrices(scene, self.frame.size, self.solid_positions))
 
     def release(self) -> None:
         self.frame.release()

@@ -104,12 +104,17 @@ def read_exr(path) -> np.ndarray:
 
 def write_png(path, linear, exposure: float = DEFAULT_EXPOSURE) -> None:
     """Tone-map a linear image and write it as an 8-bit sRGB PNG."""
-    from PIL import Image
-
     display = tonemap(linear, exposure)
     if display.ndim == 3 and display.shape[2] == 1:
         display = display[..., 0]
-    pixels = np.round(display * 255.0).astype(np.uint8)
+    write_display_png(path, display)
+
+
+def write_display_png(path, display) -> None:
+    """An image already display-encoded in [0, 1] (no tone map) as an 8-bit PNG."""
+    from PIL import Image
+
+    pixels = np.round(np.clip(display, 0.0, 1.0) * 255.0).astype(np.uint8)
     atomic_write(path, lambda tmp: Image.fromarray(pixels).save(tmp, format="PNG"))
 
 

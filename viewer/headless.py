@@ -20,20 +20,10 @@ from __future__ import annotations
 import time
 from pathlib import Path
 
-import numpy as np
-
-from scene.images import atomic_write
+from scene.images import write_display_png
 
 SECONDS_PER_FRAME = 1.0 / 30.0
 REFERENCE_POLL_SECONDS = 0.05
-
-
-def write_frame(path: Path, rgb: np.ndarray) -> None:
-    """Display RGB in [0, 1] as an 8-bit PNG (already display-encoded: no tone map)."""
-    from PIL import Image
-
-    pixels = np.round(np.clip(rgb, 0.0, 1.0) * 255.0).astype(np.uint8)
-    atomic_write(path, lambda tmp: Image.fromarray(pixels).save(tmp, format="PNG"))
 
 
 def frame_path(out_dir, index: int) -> Path:
@@ -56,7 +46,7 @@ def play(session, frames: int, out_dir, keys=(), seconds_per_frame: float = SECO
         image = session.frame()
         if session.comparison is None:
             frame_ms.append(session.last_timings["total"])
-        write_frame(frame_path(out, index), image)
+        write_display_png(frame_path(out, index), image)
         if on_frame is not None:
             on_frame(index, image)
         session.advance(seconds_per_frame)
