@@ -1,4 +1,4 @@
-"""The eight optical effects the study compares, and how each is compared.
+"""The nine optical effects the study compares, and how each is compared.
 
 Each ``Effect`` names the buffer it reads from both render directories (same file name on
 both sides, see the render-directory contract), the mask that restricts it to where the effect
@@ -85,6 +85,15 @@ EFFECTS = {e.name: e for e in (
            realtime_quantity="sun visibility from the shadow map (0 on faces turned away)",
            reference_quantity="fraction of the sun's disk visible (shadow rays; 0 on faces "
                               "turned away)"),
+    # FLIP first: the trapped light changes how bright the receivers seen through the water
+    # are, not the image's structure, which the refraction variant's lookup sets (SSIM)
+    Effect("trapping", "image", "refraction", "water_mask",
+           ("flip",) + tuple(m for m in IMAGE_METRICS if m != "flip"),
+           realtime_quantity="radiance arriving along the refracted ray, before absorption, "
+                             "with the light the surface sends back down onto the receivers "
+                             "under it (seed: none; the sky's ambient term as in the air)",
+           reference_quantity="radiance arriving along the exact Snell ray, before "
+                              "absorption (every bounce under the surface)"),
     Effect("composite", "image", "final", None, IMAGE_METRICS,
            realtime_quantity="radiance reaching the camera: the final image",
            reference_quantity="radiance reaching the camera: the full hybrid"),

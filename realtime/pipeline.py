@@ -1,7 +1,9 @@
 """The real-time pipeline: seven passes over one frame, timed one by one (eight with the
-``area_ratio`` caustics).
+``area_ratio`` caustics, and the trapped light's, which works once per scene, with a trapping
+variant).
 
-Passes run in this order (each declares the textures it reads and writes): water surface
+Passes run in this order (each declares the textures it reads and writes): trapped light (only
+with a trapping variant) -> water surface
 (grid path: displaced vertices) -> shadow map -> caustic map -> photon caustics (only with
 ``area_ratio`` caustics, which leave the caustic map undrawn) -> reflection -> refraction ->
 water depth -> final.
@@ -36,13 +38,14 @@ from realtime.passes import (
     ReflectionPass,
     RefractionPass,
     ShadowMapPass,
+    TrappedLightPass,
     WaterDepthPass,
     WaterSurfacePass,
 )
 from realtime.passes.base import Frame
 from realtime.transforms import box_corners, camera_matrices, sun_matrices
 
-PASSES = (WaterSurfacePass, ShadowMapPass, CausticMapPass, PhotonCausticsPass,
+PASSES = (TrappedLightPass, WaterSurfacePass, ShadowMapPass, CausticMapPass, PhotonCausticsPass,
           ReflectionPass, RefractionPass, WaterDepthPass, FinalPass)
 
 

@@ -17,7 +17,7 @@ from realtime.errors import VariantError
 from realtime.glsl import SHADER_DIR
 
 EFFECTS = ("geometry", "reflection", "refraction", "fresnel", "absorption", "caustics",
-           "shadows", "composite")
+           "shadows", "trapping", "composite")
 SEED = "seed"
 
 

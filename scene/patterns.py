@@ -28,6 +28,39 @@ def pattern_mask(material: Material, u, v) -> np.ndarray:
     return ((du < half) | (dv < half)).astype(np.float64)
 
 
+def _grout_integral(s, h):
+    f = s - np.floor(s)
+    return np.floor(s) * 2.0 * h + np.minimum(f, h) + np.maximum(f - (1.0 - h), 0.0)
+
+
+def _square_integral(s):
+    return np.floor(0.5 * s) + np.maximum(np.mod(s, 2.0) - 1.0, 0.0)
+
+
+def filtered_pattern_mask(material: Material, u, v, width_u, width_v) -> np.ndarray:
+    """``pattern_mask`` averaged over the box [u +- width_u / 2] x [v +- width_v / 2] (m), in
+    closed form (the GLSL twin shades each pixel with the average over its footprint)."""
+    u, v, wu, wv = np.broadcast_arrays(*(np.asarray(a, np.float64)
+                                         for a in (u, v, width_u, width_v)))
+    pattern = material.pattern
+    if pattern is None:
+        return np.zeros_like(u)
+    su, sv = u / pattern.tile_size, v / pattern.tile_size
+    tu, tv = wu / pattern.tile_size, wv / pattern.tile_size
+    point = (tu < 1e-4) | (tv < 1e-4)
+    tu, tv = np.where(point, 1.0, tu), np.where(point, 1.0, tv)
+    if pattern.kind == "checker":
+        x = (_square_integral(su + tu / 2) - _square_integral(su - tu / 2)) / tu
+        y = (_square_integral(sv + tv / 2) - _square_integral(sv - tv / 2)) / tv
+        filtered = x + y - 2.0 * x * y
+    else:
+        h = min(0.5 * pattern.grout_width / pattern.tile_size, 0.5)
+        x = (_grout_integral(su + tu / 2, h) - _grout_integral(su - tu / 2, h)) / tu
+        y = (_grout_integral(sv + tv / 2, h) - _grout_integral(sv - tv / 2, h)) / tv
+        filtered = 1.0 - (1.0 - x) * (1.0 - y)
+    return np.where(point, pattern_mask(material, u, v), filtered)
+
+
 def albedo_at(material: Material, u, v) -> np.ndarray:
     """Albedo (..., 3) of the material at texture coordinates (u, v) in metres."""
     mask = pattern_mask(material, u, v)[..., None]

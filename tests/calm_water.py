@@ -42,3 +42,13 @@ def calm_clear_data(size: int = 32) -> dict:
 def calm_clear_scene(size: int = 32):
     """The validated ``Scene``."""
     return scene_from_dict(calm_clear_data(size), "calm_clear")
+
+
+def render_variants(effect: str, names, size: int = 32):
+    """The calm scene and its buffers per variant of ``effect``: (scene, {name: buffers})
+    (needs a GL context: use it from a fixture that takes ``gl``)."""
+    from realtime.render import render_buffers
+
+    scene = calm_clear_scene(size)
+    return scene, {name: render_buffers(scene, size=(size, size), variants={effect: name})[0]
+                   for name in names}

@@ -6,8 +6,10 @@ from realtime.passes.photon_caustics import PhotonCausticsPass
 from realtime.passes.reflection import ReflectionPass
 from realtime.passes.refraction import RefractionPass
 from realtime.passes.shadow_map import ShadowMapPass
+from realtime.passes.trapped_light import TrappedLightPass
 from realtime.passes.water_depth import WaterDepthPass
 from realtime.passes.water_surface import WaterSurfacePass
 
 __all__ = ["CausticMapPass", "FinalPass", "PhotonCausticsPass", "ReflectionPass",
-           "RefractionPass", "ShadowMapPass", "WaterDepthPass", "WaterSurfacePass"]
+           "RefractionPass", "ShadowMapPass", "TrappedLightPass", "WaterDepthPass",
+           "WaterSurfacePass"]

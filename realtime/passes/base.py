@@ -101,12 +101,14 @@ def bind(program, frame: Frame, samplers: dict[str, str]) -> None:
 
 
 def lighting_inputs(program, frame: Frame) -> dict:
-    """Bind the shadow and caustic maps and return their matrices (for solid shading)."""
+    """Bind the shadow, caustic and trapped-light maps and return their matrices and tables
+    (for solid shading)."""
     bind(program, frame, {"shadow_map": "shadow_depth", "caustic_map": "caustic_map",
                           "photon_depth": "photon_depth",
-                          "photon_irradiance": "photon_irradiance"})
+                          "photon_irradiance": "photon_irradiance",
+                          "trapped_light": "trapped_light"})
     m = frame.matrices
     names = ("sun_view_proj", "caustic_view_proj", "still_origin", "still_step_x",
              "still_step_y", "photon_view_proj", "photon_dir", "photon_depth_per_metre",
-             "photon_texel_metres")
+             "photon_texel_metres", "trapped_block", "trapped_heights")
     return {name: m[name] for name in names if name in m}

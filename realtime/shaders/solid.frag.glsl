@@ -5,10 +5,11 @@
 #include "lib/patterns.glsl"
 #include "lib/lighting.glsl"
 #include "lib/shadow_lookup.glsl"
+uniform vec2 pool_half;   // half extent of the pool along x and z (m)
 #include <variant:shadows>
 #include <variant:caustics>
+#include <variant:trapping>
 uniform vec3 eye;
-uniform vec2 pool_half;   // half extent of the pool along x and z (m)
 // Only the surface nearest to the eye needs shading (the refraction pass tests against its
 // depth pre-pass), so the depth test runs before the caustic gather, not after it.
 layout(early_fragment_tests) in;
@@ -33,9 +34,15 @@ void main() {
     // The direct sun's factor, per channel: the shadow map's visibility, and under water what
     // the caustics variant makes of the sun (`caustic_sun_factor`, which applies or replaces
     // the visibility).
-    vec3 sun_factor = under ? caustic_sun_factor(p, n, visible) : vec3(visible);
-    vec3 albedo = albedo_at(v_material, v_uv);
-    out_colour = vec4(phong(v_material, albedo, p, n, eye, sun_factor), 1.0);
+    vec3 sun_factor = vec3(visible);
+    if (under) sun_factor = caustic_sun_factor(p, n, visible);
+    // the albedo averaged over the pixel's footprint, as the reference's pixel averages it
+    vec3 albedo = albedo_over(v_material, v_uv, fwidth(v_uv));
+    vec3 radiance = phong(v_material, albedo, p, n, eye, sun_factor);
+    // under water, the light the surface sends back down (the trapping variant's; the seed's
+    // is none)
+    if (under) radiance += albedo / PI * underwater_indirect(v_material, p, n);
+    out_colour = vec4(radiance, 1.0);
     // The shadow buffer is sun visibility as the reference defines it: a face turned away
     // from the sun sees none of it, whatever the shadow map says.
     float facing_visible = dot(n, sun_dir) > 0.0 ? visible : 0.0;

@@ -16,7 +16,8 @@ H, W = 40, 48
 
 VARIANTS = {"geometry": ["seed", "normal_map"], "fresnel": ["seed", "exact", "schlick"],
             "reflection": ["seed"], "refraction": ["seed"], "absorption": ["seed"],
-            "caustics": ["seed"], "shadows": ["seed"], "composite": ["seed"]}
+            "caustics": ["seed"], "shadows": ["seed"], "trapping": ["seed"],
+            "composite": ["seed"]}
 STUDY = {"name": "synthetic", "scenes": ["pool"], "size": [W, H], "quality": "preview",
          "variants": {"geometry": ["seed", "normal_map"]},
          "sweeps": [{"parameter": "realtime.caustic_map_size", "values": [64],

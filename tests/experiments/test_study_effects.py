@@ -11,7 +11,7 @@ CONTRACT_BUFFERS = {"final", "water_mask", "reflection", "refraction", "fresnel"
 
 def test_every_effect_reads_contract_buffers_only():
     assert list(EFFECTS) == ["geometry", "reflection", "refraction", "fresnel", "absorption",
-                             "caustics", "shadows", "composite"]
+                             "caustics", "shadows", "trapping", "composite"]
     for effect in EFFECTS.values():
         stems = {effect.buffer_for(m) for m in effect.metrics} | {effect.mask} - {None}
         assert stems <= CONTRACT_BUFFERS, effect.name

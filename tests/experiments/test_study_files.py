@@ -16,9 +16,9 @@ VARIANTS = {"geometry": ["seed", "normal_map"], "fresnel": ["seed", "exact", "sc
 def test_shipped_studies_load_and_cover_every_effect():
     assert {"smoke", "default", "paper"} <= set(shipped_studies())
     smoke = load_study("smoke")
-    assert len(smoke.scenes) == 1 and len(smoke.effects) == 8
+    assert len(smoke.scenes) == 1 and len(smoke.effects) == 9
     default = load_study("default")
-    assert set(default.scenes) == set(shipped_scenes()) and len(default.effects) == 8
+    assert set(default.scenes) == set(shipped_scenes()) and len(default.effects) == 9
     assert default.sweeps
     paper = load_study("paper")
     assert paper.quality == "paper"

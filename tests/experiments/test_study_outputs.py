@@ -43,7 +43,7 @@ def test_figures_from_results_and_cached_renders_only(finished, capsys):
 
 def test_summary_table_marks_unresolved_scores(finished):
     table = summary_table(read_results(finished))
-    assert len(table) == 8 + 1  # eight effects at seed, plus geometry normal_map
+    assert len(table) == 9 + 1  # nine effects at seed, plus geometry normal_map
     row = table[(table.effect == "composite")].iloc[0]
     assert row["ssim"] and not row["ssim"].endswith("*")
     markdown = to_markdown(table)

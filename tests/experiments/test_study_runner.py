@@ -22,7 +22,7 @@ def test_plan_shares_reference_renders_between_realtime_knobs(study_out):
     # baseline + the caustic-map point share their two reference seeds
     assert kinds["reference"] == 2
     assert kinds["realtime"] == 3  # seed, geometry=normal_map, caustic_map_size=64
-    assert len(plan.evaluations) == 8 + 1 + 1
+    assert len(plan.evaluations) == 9 + 1 + 1
 
 
 def test_cache_keys_follow_what_determines_a_render():

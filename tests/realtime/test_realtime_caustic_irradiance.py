@@ -10,7 +10,7 @@ from straight_rays import receivers
 
 from realtime.variants import effect_variants
 from scene import load_scene
-from tests.calm_water import REALTIME_E_OVER_E_SUN, calm_clear_scene
+from tests.calm_water import REALTIME_E_OVER_E_SUN, render_variants
 
 pytestmark = pytest.mark.gl
 
@@ -19,12 +19,7 @@ SIZE = 48
 
 @pytest.fixture(scope="module")
 def calm(gl):
-    from realtime.render import render_buffers
-
-    scene = calm_clear_scene(SIZE)
-    return scene, {name: render_buffers(scene, size=(SIZE, SIZE),
-                                        variants={"caustics": name})[0]
-                   for name in effect_variants()["caustics"]}
+    return render_variants("caustics", effect_variants()["caustics"], SIZE)
 
 
 def open_floor(buffers):
@@ -48,8 +43,9 @@ def test_calm_clear_water_at_60_degrees_gives_cos_theta(calm, variant):
 @pytest.mark.parametrize("variant", effect_variants()["caustics"])
 def test_the_buffer_is_the_irradiance_the_shading_applies(calm, variant):
     # Still water: the refraction texture holds the floor's radiance at the pixel itself,
-    # albedo (E_sun / pi * E/E_sun + L_sky). Dividing out the buffer must leave exactly the
-    # tile pattern's two albedos, and both must occur.
+    # albedo (E_sun / pi * E/E_sun + L_sky). Dividing out the buffer must leave the tile
+    # pattern's albedo averaged over the pixel: a mix of its two albedos, the same mix in
+    # every channel, from pure tile to mostly grout.
     scene, rendered = calm
     buffers = rendered[variant]
     lit = open_floor(buffers)
@@ -57,10 +53,12 @@ def test_the_buffer_is_the_irradiance_the_shading_applies(calm, variant):
     lighting = e_sun / np.pi * buffers["caustics"][lit][:, None] + l_sky
     albedo = buffers["refraction"][lit] / lighting
     tiles = scene.materials["tiles"]
-    choices = np.array([tiles.albedo, tiles.pattern.second_albedo])
-    nearest = np.min(np.abs(albedo[:, None, :] - choices[None]).max(axis=-1), axis=1)
-    assert np.max(nearest) < 2e-3
-    assert np.ptp(albedo[:, 0]) > 0.3
+    tile, grout = np.asarray(tiles.albedo), np.asarray(tiles.pattern.second_albedo)
+    mix = (albedo - tile) / (grout - tile)
+    assert np.max(np.ptp(mix, axis=-1)) < 2e-3
+    assert mix.min() > -2e-3 and mix.max() < 1.0 + 2e-3
+    assert np.mean(np.abs(mix[:, 0]) < 2e-3) > 0.5  # most pixels see tile only
+    assert mix[:, 0].max() > 0.3
 
 
 CALM = {f"water.waves.{i}.amplitude": 0.0 for i in range(3)}

@@ -9,7 +9,7 @@ import pytest
 from glsl_probe import transform
 
 from scene import Material, Pattern, Water, Wave, load_scene
-from scene.patterns import pattern_mask
+from scene.patterns import filtered_pattern_mask, pattern_mask
 from scene.waves import surface_height, surface_normal
 
 pytestmark = pytest.mark.gl
@@ -74,29 +74,64 @@ def test_glsl_waves_equal_numpy(gl):
     assert worst_angle < 1e-3, worst_angle
 
 
-def test_glsl_patterns_equal_numpy(gl):
+PATTERNED = {
+    "a": Material(pattern=Pattern(kind="tiles", tile_size=0.25, grout_width=0.02)),
+    "b": Material(pattern=Pattern(kind="checker", tile_size=0.4)),
+    "c": Material(),
+}
+
+
+def pattern_uniforms() -> tuple[list[str], dict]:
+    """The material table of ``PATTERNED`` as the shaders read it, and its order."""
+    from types import SimpleNamespace
+
     from realtime.gpu_scene import material_uniforms
 
-    materials = {
-        "a": Material(pattern=Pattern(kind="tiles", tile_size=0.25, grout_width=0.02)),
-        "b": Material(pattern=Pattern(kind="checker", tile_size=0.4)),
-        "c": Material(),
-    }
+    names = sorted(PATTERNED)
+    return names, material_uniforms(SimpleNamespace(materials=PATTERNED), names)
 
-    class Holder:
-        pass
 
-    holder = Holder()
-    holder.materials = materials
-    names = sorted(materials)
+def test_glsl_patterns_equal_numpy(gl):
+    materials = PATTERNED
+    names, uniforms = pattern_uniforms()
     rng = np.random.default_rng(3)
     uv = rng.uniform(-4.0, 4.0, (4000, 2))
     for index, name in enumerate(names):
-        _, _, mask = probe(gl, {**material_uniforms(holder, names), "wave_count": 0}, uv, index)
+        _, _, mask = probe(gl, {**uniforms, "wave_count": 0}, uv, index)
         want = pattern_mask(materials[name], uv[:, 0], uv[:, 1])
         # Points within float rounding of a tile edge may fall either way.
         assert np.mean(mask != want) < 2e-3, name
     assert 0.05 < np.mean(mask == 1.0) or names[-1] == "c"
+
+
+FILTER_PROBE = """#version 450 core
+#include "lib/patterns.glsl"
+in vec4 in_uv_width;
+out float out_filtered;
+uniform int material;
+void main() {
+    out_filtered = filtered_pattern_mask(material, in_uv_width.xy, in_uv_width.zw);
+}
+"""
+
+
+def test_glsl_filtered_patterns_equal_numpy(gl):
+    # the box average over a pixel's footprint, as the solids' shading applies it
+    materials = PATTERNED
+    names, uniforms = pattern_uniforms()
+    rng = np.random.default_rng(5)
+    points = np.concatenate([rng.uniform(-4.0, 4.0, (4000, 2)),
+                             10.0 ** rng.uniform(-3.5, 0.0, (4000, 2))], axis=1)
+    for index, name in enumerate(names):
+        got = transform(gl, FILTER_PROBE, {}, {**uniforms, "material": index},
+                        points, "4f", ("in_uv_width",), ("out_filtered",), floats=1)[:, 0]
+        want = filtered_pattern_mask(materials[name], *points.T)
+        # float32 antiderivatives of coordinates up to 4 / 0.25 = 16 periods, over widths
+        # down to the point threshold: a few 1e-4 of a period, divided by the width
+        wide = np.min(points[:, 2:] / (materials[name].pattern.tile_size
+                                       if materials[name].pattern else 1.0), axis=1) > 0.01
+        assert np.max(np.abs(got - want)[wide]) < 2e-3, name
+        assert np.mean(np.abs(got - want) > 1e-2) < 2e-3, name
 
 
 @pytest.mark.parametrize("geometry", ["grid", "tessellation"])

@@ -6,7 +6,7 @@ import pytest
 from scene import load_scene
 from scene.geometry import pool_extent, pool_meshes, solid_meshes, water_mesh
 from scene.model import Material, Pattern
-from scene.patterns import albedo_at, pattern_mask
+from scene.patterns import albedo_at, filtered_pattern_mask, pattern_mask
 from scene.waves import surface_height
 
 
@@ -158,3 +158,25 @@ def test_ocean_floor_keeps_its_occluder_under_either_culling(culling):
     triangles, facing = np.concatenate(triangles), np.concatenate(facing)
     kept = facing if culling == "back" else ~facing
     assert _hits(shadowed + 1e-4 * np.array([0, 1, 0]), sun, triangles[kept]).all()
+
+
+@pytest.mark.parametrize("kind", ["tiles", "checker"])
+def test_filtered_pattern_is_the_box_average_of_the_pattern(kind):
+    material = Material(albedo=(0.6, 0.6, 0.6),
+                        pattern=Pattern(kind=kind, tile_size=0.5, grout_width=0.03,
+                                        second_albedo=(0.2, 0.2, 0.2)))
+    rng = np.random.default_rng(4)
+    u, v = rng.uniform(-3.0, 3.0, (2, 40))
+    wu, wv = rng.uniform(0.01, 0.8, (2, 40))
+    got = filtered_pattern_mask(material, u, v, wu, wv)
+    n = 600  # midpoint rule over the box: error about 1 / n of a pulse edge
+    t = (np.arange(n) + 0.5) / n - 0.5
+    brute = [pattern_mask(material, u[i] + t[:, None] * wu[i], v[i] + t[None, :] * wv[i]).mean()
+             for i in range(len(u))]
+    np.testing.assert_allclose(got, brute, atol=3e-3)
+    # a footprint of whole periods sees the area fraction; a vanishing one the point value
+    whole = filtered_pattern_mask(material, u, v, 4 * 0.5 * np.ones(40), 6 * 0.5 * np.ones(40))
+    area = 0.5 if kind == "checker" else 1.0 - (1.0 - 0.03 / 0.5) ** 2
+    np.testing.assert_allclose(whole, area, atol=1e-9)
+    np.testing.assert_array_equal(filtered_pattern_mask(material, u, v, 0.0, 0.0),
+                                  pattern_mask(material, u, v))

@@ -99,6 +99,7 @@ def test_real_reference_on_demand_at_a_tiny_size(gl):
         session.close()
     assert shown.shape == (32, 96, 3)
     assert sorted(scores) == sorted(["geometry", "reflection", "refraction", "fresnel",
-                                     "absorption", "caustics", "shadows", "composite"])
+                                     "absorption", "caustics", "shadows", "trapping",
+                                     "composite"])
     assert 0.0 < scores["composite"][1] < 1.0  # a real, different image
     assert 0.0 < scores["fresnel"][1] < 1.0

@@ -1,0 +1,79 @@
+"""The ``enclosure`` trapping variant shades receivers under water with the trapped light that
+``realtime/trapping.py`` solves: the GLSL lookup is held to the numpy model, and ``seed`` adds
+nothing."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from realtime.trapping import trapped_light
+from scene import load_scene
+from tests.calm_water import render_variants
+
+pytestmark = pytest.mark.gl
+
+SIZE = 48
+
+
+@pytest.fixture(scope="module")
+def calm(gl):
+    return render_variants("trapping", ("seed", "enclosure"), SIZE)
+
+
+def _floor_points(scene, buffers):
+    """Where the straight camera ray of each pixel meets the floor (still water: the
+    refraction texture is read at the pixel itself)."""
+    eye = np.asarray(scene.camera.position, np.float64)
+    water = buffers["position"].astype(np.float64)
+    t = (scene.pool.floor - eye[1]) / (water[..., 1] - eye[1])
+    return eye + (water - eye) * t[..., None]
+
+
+def _bilinear(values, half, x, z):
+    rows, cols = values.shape[:2]
+    u = np.clip((x + half[0]) / (2 * half[0]) * cols - 0.5, 0.0, cols - 1.0)
+    v = np.clip((z + half[1]) / (2 * half[1]) * rows - 0.5, 0.0, rows - 1.0)
+    i0, j0 = np.minimum(v.astype(int), rows - 2), np.minimum(u.astype(int), cols - 2)
+    fv, fu = (v - i0)[..., None], (u - j0)[..., None]
+    return ((1 - fv) * ((1 - fu) * values[i0, j0] + fu * values[i0, j0 + 1])
+            + fv * ((1 - fu) * values[i0 + 1, j0] + fu * values[i0 + 1, j0 + 1]))
+
+
+def test_enclosure_adds_the_models_trapped_light(calm):
+    scene, rendered = calm
+    seed, enclosure = rendered["seed"], rendered["enclosure"]
+    light = trapped_light(scene)
+    floor = _floor_points(scene, seed)
+    centre = (seed["water_mask"] > 0.5) & (np.abs(floor[..., 0]) < 1.0) & (
+        np.abs(floor[..., 2]) < 1.0)
+    assert centre.sum() > 100
+    e_sun, l_sky = np.asarray(scene.sun.irradiance), np.asarray(scene.sky.radiance)
+    # the seed's floor: albedo / pi (E_sun E/E_sun + pi L_sky); the enclosure's replaces the
+    # ambient pi L_sky by the model's indirect irradiance at the floor point
+    sun = e_sun * seed["caustics"][centre][:, None]
+    indirect = _bilinear(light.floor_indirect, light.half_extent, floor[centre][:, 0],
+                         floor[centre][:, 2])
+    want = (sun + indirect) / (sun + np.pi * l_sky)
+    got = enclosure["refraction"][centre] / seed["refraction"][centre]
+    assert np.max(np.abs(got / want - 1.0)) < 0.01
+    assert np.median(got) > 1.15  # the trapped light is really there: 1.2x the first hit
+
+
+def test_seed_adds_nothing_and_only_receivers_under_water_change(gl, rendered):
+    # seed is what the pipeline renders when the variant is not named, bit for bit
+    named, _ = rendered("pool", 64, variants={"trapping": "seed"})
+    default, _ = rendered("pool", 64)
+    for stem in default:
+        assert np.array_equal(named[stem], default[stem]), stem
+    # the deck and everything else seen straight in the air above the still level keep their
+    # radiance (a wave's trough bares the walls a little below it, which the shading, like the
+    # caustics', counts as under water)
+    enclosure, _ = rendered("pool", 64, variants={"trapping": "enclosure"})
+    dry = ((default["water_mask"] < 0.5) & (default["solid_mask"] > 0.5)
+           & (default["position"][..., 1] > load_scene("pool").water.level))
+    assert dry.sum() > 200
+    assert np.array_equal(default["final"][dry], enclosure["final"][dry])
+    wet = default["water_mask"] > 0.5
+    assert np.median(enclosure["refraction"][wet] / np.maximum(default["refraction"][wet],
+                                                                1e-6)) > 1.05
