@@ -69,17 +69,22 @@ def bitmap(mi, image: np.ndarray, filter_type: str) -> dict:
             "raw": True, "filter_type": filter_type, "wrap_mode": "clamp"}
 
 
-def sensor_dict(scene: Scene, size: tuple[int, int], spp: int) -> dict:
+def sensor_dict(scene: Scene, size: tuple[int, int], spp: int, crop=None) -> dict:
+    """The camera; ``crop`` (x, y, width, height) renders only that rectangle of the image."""
     import mitsuba as mi
 
     cam = scene.camera
+    film = {"type": "hdrfilm", "width": int(size[0]), "height": int(size[1]),
+            "rfilter": {"type": "box"}, "pixel_format": "rgb"}
+    if crop is not None:
+        film.update(crop_offset_x=int(crop[0]), crop_offset_y=int(crop[1]),
+                    crop_width=int(crop[2]), crop_height=int(crop[3]))
     return {
         "type": "perspective", "fov": cam.fov_deg, "fov_axis": "y",
         "near_clip": 1e-3, "far_clip": 1e5,
         "to_world": mi.ScalarTransform4f().look_at(origin=list(cam.position),
                                                    target=list(cam.target), up=list(cam.up)),
-        "film": {"type": "hdrfilm", "width": int(size[0]), "height": int(size[1]),
-                 "rfilter": {"type": "box"}, "pixel_format": "rgb"},
+        "film": film,
         # stratified over each pixel and, dimension by dimension, over the path's choices
         "sampler": {"type": "multijitter", "sample_count": int(spp)},
     }

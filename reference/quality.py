@@ -27,6 +27,9 @@ class Quality:
     shadow_rays: int  # per pixel, over the sun's disk
     max_depth: int  # path length of the view and of the terms' paths
     max_bounces: int = 8  # specular interactions of a photon
+    # camera samples per pixel (two halves) added where the view is noisiest
+    # (reference.adaptive): the rectangle of the highest relative error of the first pass
+    adaptive_spp: int = 0
     max_texture_side: int = 2048
 
     def as_dict(self) -> dict:
@@ -39,7 +42,8 @@ PRESETS = {
                        shadow_rays=4, max_depth=16),
     "standard": Quality("standard", spp=128, term_spp=32, photons=1 << 26,
                         water_resolution=1024, caustic_texels_per_metre=32.0,
-                        albedo_texels_per_metre=128.0, shadow_rays=8, max_depth=12),
+                        albedo_texels_per_metre=128.0, shadow_rays=8, max_depth=12,
+                        adaptive_spp=96),
     "paper": Quality("paper", spp=512, term_spp=256, photons=1 << 28, water_resolution=2048,
                      caustic_texels_per_metre=96.0, albedo_texels_per_metre=256.0,
                      shadow_rays=32, max_depth=24),

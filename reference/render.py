@@ -122,6 +122,10 @@ def render_reference(scene: Scene, out_dir, *, size=None, quality="standard", se
     lap("hybrid_build")
     halves = view_halves(mi, hybrid, view, use_half, spp=q.spp, seed=seed)
     lap("view_render")
+    region = refine_noisiest(mi, scene, size, hybrid, view, use_half, halves, spp=q.spp,
+                             extra_spp=q.adaptive_spp, seed=seed)
+    if region is not None:
+        lap("view_refine")
     solids = build_scene(scene, parts, "solids", **common)
     images = terms.pixel_terms(scene, hybrid, solids, parts, cgrids, caustics, size,
                                spp=q.term_spp,
@@ -138,6 +142,8 @@ def render_reference(scene: Scene, out_dir, *, size=None, quality="standard", se
         "renderer": "reference", "scene": scene.name, "size": list(size),
         "variant": mi.variant(), "quality": q.name, "seed": seed, "spp": q.spp,
         "term_spp": q.term_spp,
+        "refined": ({"region": list(region), "spp": q.adaptive_spp}
+                    if region is not None else None),
         "photons": caustics.photons, "photon_paths_per_second": round(caustics.paths_per_second),
         "photon_tallies": caustics.tallies, "settings": q.as_dict(),
         "timings": timings, "total_ms": total_ms, "noise": noise,
@@ -159,6 +165,31 @@ def view_halves(mi, hybrid, view, use_half, *, spp: int, seed: int) -> list[np.n
                           seed=2 * seed + k)
         halves.append(np.array(image, np.float64)[..., :3])
     return halves
+
+
+def refine_noisiest(mi, scene, size, hybrid, view, use_half, halves, *, spp: int,
+                    extra_spp: int, seed: int):
+    """Add ``extra_spp`` samples per pixel (half to each half, each with its own photon half)
+    in the rectangle where ``halves`` disagree most (``reference.adaptive``), in place;
+    returns the rectangle, or None where none was refined."""
+    from reference.adaptive import merge, noisiest_region
+    from reference.mitsuba_scene import sensor_dict
+
+    if extra_spp < 2:
+        return None
+    region = noisiest_region(halves[0], halves[1])
+    if region is None:
+        return None
+    per_half = extra_spp // 2
+    sensor = mi.load_dict(sensor_dict(scene, size, per_half, crop=region))
+    for k in range(2):
+        use_half(k)
+        # seeds of their own: no sample of the first pass is drawn again
+        image = mi.render(hybrid.scene, sensor=sensor, integrator=view, spp=per_half,
+                          seed=(2 * seed + k) ^ 0x5BD1E995)
+        halves[k] = merge(halves[k], max(1, spp // 2), np.array(image, np.float64)[..., :3],
+                          per_half, region)
+    return region
 
 
 def write_outputs(out_dir: Path, images: dict[str, np.ndarray]) -> dict[str, float]:
