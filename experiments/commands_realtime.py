@@ -108,7 +108,12 @@ def register(render, bench, validate, study) -> None:
                                    help="also time this preset (e.g. best) beside the seed"),
     ) -> None:
         """Median frame time of the whole pipeline and of each pass."""
-        from realtime.bench import format_rows, run_bench
+        from realtime.bench import (
+            format_interleaved,
+            format_rows,
+            interleaved_totals,
+            run_bench,
+        )
         from realtime.presets import resolve_preset
         from scene.loading import load_scene
 
@@ -121,3 +126,8 @@ def register(render, bench, validate, study) -> None:
                          level_size=level_size, repeats=repeats, warmup=warmup,
                          presets=presets)
         typer.echo(format_rows(rows))
+        if len(presets) > 1:
+            loaded = load_scene(scene)
+            for size in parse_ints(sizes, "--sizes"):
+                typer.echo(format_interleaved(
+                    interleaved_totals(loaded, size, presets, frames=2 * repeats), size))

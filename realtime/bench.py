@@ -63,6 +63,35 @@ def run_bench(scene, *, sizes=(256, 512, 1024), levels=(4, 8, 16), level_size=51
     return rows
 
 
+def interleaved_totals(scene, size: int, presets, frames: int = 10, warmup: int = 2) -> dict:
+    """Median total frame time (ms) of each preset's grid pipeline at size x size, their
+    frames drawn in turn in one process (so that a busy machine slows every preset alike and
+    their ratio holds where the separate medians of ``run_bench`` drift)."""
+    from realtime.pipeline import Pipeline
+
+    ctx = get_context()
+    pipelines = {name: Pipeline(ctx, scene, (size, size), resolve_preset(name), "grid")
+                 for name in presets}
+    try:
+        totals: dict[str, list[float]] = {name: [] for name in presets}
+        for frame in range(warmup + frames):
+            for name, pipeline in pipelines.items():
+                total = pipeline.render()["total"]
+                if frame >= warmup:
+                    totals[name].append(total)
+    finally:
+        for pipeline in pipelines.values():
+            pipeline.release()
+    return {name: statistics.median(values) for name, values in totals.items()}
+
+
+def format_interleaved(totals: dict, size: int) -> str:
+    base = totals.get("seed")
+    parts = [f"{name} {ms:.1f} ms" + (f" ({ms / base:.2f}x seed)" if base and name != "seed"
+                                      else "") for name, ms in totals.items()]
+    return f"interleaved frames at {size}^2 (grid, one process): " + ", ".join(parts)
+
+
 def format_rows(rows: list[dict]) -> str:
     """A plain-text table: one line per case, total first, then every pass."""
     lines = [f"renderer: {renderer_string(get_context())}"]

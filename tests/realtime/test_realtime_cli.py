@@ -4,6 +4,7 @@ with exit status 2 for a bad scene, a bad variant, a bad size and a missing GL c
 from __future__ import annotations
 
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -86,10 +87,15 @@ def test_bench_prints_medians(gl, capsys):
 def test_bench_times_a_preset_beside_the_seed(gl, capsys):
     code = main(["bench", "realtime", "--sizes", "32", "--levels", "", "--repeats", "1",
                  "--warmup", "0", "--preset", "best"])
-    lines = [line for line in capsys.readouterr().out.splitlines() if "total" in line]
+    out = capsys.readouterr().out.splitlines()
+    lines = [line for line in out if "total" in line]
     assert code == 0
     assert [line.split()[0] for line in lines] == ["seed", "best"]
     assert all("32^2" in line and "final" in line for line in lines)
+    # and the ratio from frames drawn in turn, one pipeline per preset
+    interleaved, = [line for line in out if line.startswith("interleaved")]
+    ratio = re.search(r"best [\d.]+ ms \(([\d.]+)x seed\)", interleaved)
+    assert "32^2" in interleaved and ratio and float(ratio.group(1)) > 0.0
 
 
 def test_bench_refuses_an_unknown_preset(capsys):

@@ -77,3 +77,15 @@ def test_seed_adds_nothing_and_only_receivers_under_water_change(gl, rendered):
     wet = default["water_mask"] > 0.5
     assert np.median(enclosure["refraction"][wet] / np.maximum(default["refraction"][wet],
                                                                 1e-6)) > 1.05
+
+
+def test_enclosure_renders_are_deterministic(gl):
+    from realtime.render import render_buffers
+
+    scene = load_scene("pool")
+    first, _ = render_buffers(scene, size=(40, 40), variants={"trapping": "enclosure"},
+                              warm_frames=1)
+    second, _ = render_buffers(scene, size=(40, 40), variants={"trapping": "enclosure"},
+                               warm_frames=1)
+    for stem in first:
+        assert np.array_equal(first[stem], second[stem]), stem
