@@ -30,7 +30,10 @@ What it ignores: the waves (the surface is taken still and flat, so caustics are
 into the trapped light; it is spread over metres anyway), objects in the pool (neither their
 shadows nor their light), the sun's angular size, and light that leaves the water and comes
 back in (from the deck or the walls above the surface). A receiver off the floor and walls
-(an object under water) reads the floor's value below it.
+(an object under water) reads the floor's value below it. The patches are capped at
+``MAX_PATCHES``: in a pool so large and shallow that they must grow past the water's depth,
+the reflected lobe (which starts 2.27 depths away) falls inside a patch and the trapped light
+comes out too low.
 
 ``TrappedLight.indirect`` is what the real-time ``enclosure`` trapping variant adds to the
 diffuse shading, through a small texture: everything but the direct sun. Example::
