@@ -1,14 +1,19 @@
 """More camera samples where the view is noisiest: the region a second pass refines.
 
 The view is rendered in two independent halves; their difference gives each pixel's standard
-error (``sigma = |A - B| / 2``). On a water scene that error is far from uniform: the sunlit
-deck is lit by next-event estimation and converges fast, while what is seen through the water
-(paths that bounce under the surface, with no emitter sampling there) stays noisy. So the
-second pass spends its samples on the rectangle that holds the pixels with the highest relative
-error, and each half's pixels there become the sample-count-weighted mean of its own first and
-second pass: still an unbiased estimate (more samples of the same integrand), with an error
-still estimated by the halves' difference. Nothing is denoised or filtered; the region is
-chosen from one render's own noise, so a seed chooses its own.
+error. On a water scene that error is far from uniform: the sunlit deck is lit by next-event
+estimation and converges fast, while what is seen through the water (paths that bounce under
+the surface, with no emitter sampling there) stays noisy. So a second pass spends samples on
+the rectangle that holds the pixels with the highest relative error, and each half's pixels
+there become the sample-count-weighted mean of its own first and second pass.
+
+A region chosen from the very samples it then re-weights would bias them: a pixel whose own
+first pass came out high would pull the region over itself and be scaled down. So each half is
+rendered as two quarters, and the region each half refines is chosen from the *other* half's
+two quarters alone (their difference is that half's error): independent of the samples it
+re-weights, so every pixel stays an unbiased estimate (more samples of the same integrand;
+nothing is denoised or filtered), and the halves' difference still estimates the error of
+their mean.
 
 Relative error: sigma / (L + 0.05), the error as the tone-mapped image sees it (in linear
 units near 1); its square is smoothed over a window of about a thirty-second of the image's
@@ -20,7 +25,7 @@ give (a uniformly noisy image gains nothing from a region).
 
 Example::
 
-    box = noisiest_region(half_a, half_b)    # (x, y, width, height) or None
+    box = noisiest_region(quarter_1, quarter_2)    # (x, y, width, height) or None
 """
 
 from __future__ import annotations
@@ -48,9 +53,12 @@ def _box_mean(values: np.ndarray, window: int) -> np.ndarray:
 
 
 def noisiest_region(half_a: np.ndarray, half_b: np.ndarray) -> tuple[int, int, int, int] | None:
-    """(x, y, width, height) of the rectangle to refine, or None where the error is uniform
-    or zero."""
+    """(x, y, width, height) of the rectangle to refine, judged from two independent renders
+    of the same view, or None where their error is uniform, zero or not finite (a NaN is left
+    for the render's own check to name)."""
     a, b = np.asarray(half_a, np.float64), np.asarray(half_b, np.float64)
+    if not (np.isfinite(a).all() and np.isfinite(b).all()):
+        return None
     sigma = np.abs(a - b).mean(-1) / 2.0
     radiance = 0.5 * (a + b).mean(-1)
     size = window(sigma.shape)

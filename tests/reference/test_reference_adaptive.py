@@ -45,23 +45,47 @@ def test_merge_weights_each_pass_by_its_samples():
     assert first.sum() == 0.0  # the first pass is not modified in place
 
 
+def test_non_finite_halves_are_left_to_the_renders_own_check():
+    a, b = _halves(0.2, np.random.default_rng(2))
+    a[5, 5, 1] = np.nan
+    assert noisiest_region(a, b) is None
+    a[5, 5, 1] = np.inf
+    assert noisiest_region(a, b) is None
+
+
 @pytest.mark.mitsuba
-def test_a_refined_render_changes_only_its_region(tmp_path, preview_quality, flat_render):
+def test_each_half_is_refined_where_the_other_half_says(tmp_path, preview_quality, flat_render,
+                                                         monkeypatch):
     # the flat scene: the sunlit deck converges fast, the floor seen through the water does not
+    import reference.adaptive as adaptive
+    import reference.render as render
     from reference import render_reference
 
-    scene, plain_dir, plain_meta = flat_render
+    scene, _, plain_meta = flat_render
     assert plain_meta["refined"] is None  # preview adds no samples
+    first, judged = [], []
+    view_halves, choose = render.view_halves, adaptive.noisiest_region
+    monkeypatch.setattr(render, "view_halves", lambda *a, **k: first.extend(
+        np.copy(x) if isinstance(x, np.ndarray) else x for x in view_halves(*a, **k)) or first)
+    monkeypatch.setattr(adaptive, "noisiest_region",
+                        lambda q1, q2: judged.append((q1, q2)) or choose(q1, q2))
     quality = dataclasses.replace(preview_quality, adaptive_spp=32)
     meta = render_reference(scene, tmp_path, size=(40, 32), quality=quality)
+    half_0, half_1, quarters_0, quarters_1 = first
+    # half 0's rectangle is judged from half 1's quarters, and the other way round
+    np.testing.assert_allclose(0.5 * (judged[0][0] + judged[0][1]), half_1)
+    np.testing.assert_allclose(0.5 * (judged[1][0] + judged[1][1]), half_0)
+    assert quarters_0[0].shape == half_0.shape and not np.array_equal(*quarters_0)
     assert meta["refined"] is not None and meta["refined"]["spp"] == 32
-    x, y, w, h = meta["refined"]["region"]
-    assert 0 <= x < x + w <= 40 and 0 <= y < y + h <= 32 and w * h < 40 * 32
-    plain, refined = read_exr(plain_dir / "final.exr"), read_exr(tmp_path / "final.exr")
     inside = np.zeros((32, 40), bool)
-    inside[y:y + h, x:x + w] = True
-    # the same first pass outside (up to the photon tallies' summation order), more samples
-    # inside; the sigma map there comes from the merged halves too
-    assert np.max(np.abs(refined[~inside] - plain[~inside])) < 1e-3
-    assert np.max(np.abs(refined[inside] - plain[inside])) > 1e-2
+    for region in meta["refined"]["regions"]:
+        assert region is not None
+        x, y, w, h = region
+        assert 0 <= x < x + w <= 40 and 0 <= y < y + h <= 32 and w * h < 40 * 32
+        inside[y:y + h, x:x + w] = True
+    # the first pass unchanged outside both rectangles, more samples inside
+    final = read_exr(tmp_path / "final.exr")
+    before = 0.5 * (half_0 + half_1)
+    np.testing.assert_allclose(final[~inside], before[~inside], rtol=1e-5, atol=1e-6)
+    assert np.max(np.abs(final[inside] - before[inside])) > 1e-3
     assert np.isfinite(read_exr(tmp_path / "final_sigma.exr")).all()
