@@ -130,4 +130,5 @@ def register(render, bench, validate, study) -> None:
             loaded = load_scene(scene)
             for size in parse_ints(sizes, "--sizes"):
                 typer.echo(format_interleaved(
-                    interleaved_totals(loaded, size, presets, frames=2 * repeats), size))
+                    interleaved_totals(loaded, size, presets, frames=2 * repeats,
+                                       warmup=warmup), size))

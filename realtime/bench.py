@@ -70,9 +70,10 @@ def interleaved_totals(scene, size: int, presets, frames: int = 10, warmup: int 
     from realtime.pipeline import Pipeline
 
     ctx = get_context()
-    pipelines = {name: Pipeline(ctx, scene, (size, size), resolve_preset(name), "grid")
-                 for name in presets}
+    pipelines = {}
     try:
+        for name in presets:
+            pipelines[name] = Pipeline(ctx, scene, (size, size), resolve_preset(name), "grid")
         totals: dict[str, list[float]] = {name: [] for name in presets}
         for frame in range(warmup + frames):
             for name, pipeline in pipelines.items():

@@ -235,23 +235,28 @@ def _transfer(scene: Scene, patches: _Patches) -> np.ndarray:
                      for s in sigma])
 
 
+def patch_size_for(scene: Scene, patch_size: float | None = None) -> float:
+    """Half the water's depth (or ``patch_size``), grown until the floor and walls take at
+    most ``MAX_PATCHES`` patches: the dense solve stays bounded for a large, shallow pool."""
+    pool = scene.pool
+    depth = scene.water.level - pool.floor
+    if depth <= 0.0:
+        raise ValueError("no water in the pool: nothing is trapped")
+    size = 0.5 * depth if patch_size is None else float(patch_size)
+    while True:
+        # as _patches cuts them: at least two along every side
+        nx, nz, ny = (max(2, int(np.ceil(extent / size)))
+                      for extent in (pool.size[0], pool.size[1], depth))
+        if nx * nz + 2 * (nx + nz) * ny <= MAX_PATCHES:
+            return size
+        size *= 1.1
+
+
 def trapped_light(scene: Scene, patch_size: float | None = None) -> TrappedLight:
     """Solve the pool's cavity under the still surface (see the module's text)."""
     pool, water = scene.pool, scene.water
     hx, hz = 0.5 * pool.size[0], 0.5 * pool.size[1]
-    depth = water.level - pool.floor
-    if depth <= 0.0:
-        raise ValueError("no water in the pool: nothing is trapped")
-    if patch_size is None:
-        patch_size = 0.5 * depth
-    # keep the dense solve bounded: coarser patches for a large, shallow pool
-    while True:
-        count = (np.ceil(2 * hx / patch_size) * np.ceil(2 * hz / patch_size)
-                 + 2 * (np.ceil(2 * hx / patch_size) + np.ceil(2 * hz / patch_size))
-                 * max(2, np.ceil(depth / patch_size)))
-        if count <= MAX_PATCHES:
-            break
-        patch_size *= 1.1
+    patch_size = patch_size_for(scene, patch_size)
     patches = _patches(scene, patch_size)
     direct = _sun_direct(scene, patches)
     first_hit = direct + _sky_through_surface(scene, patches, 0.5 * patch_size)

@@ -11,9 +11,12 @@ import numpy as np
 import pytest
 
 from realtime.trapping import (
+    MAX_PATCHES,
+    _patches,
     endless_floor_gain,
     internal_diffuse_reflectance,
     mean_albedo,
+    patch_size_for,
     trapped_light,
 )
 from scene import load_scene
@@ -123,3 +126,14 @@ def test_no_water_is_refused():
     dry = dc.replace(scene, water=dc.replace(scene.water, level=-2.0))
     with pytest.raises(ValueError, match="no water"):
         trapped_light(dry)
+
+
+@pytest.mark.parametrize("size", [(0.3, 3000.0), (1.0, 1000.0), (60.0, 60.0), (6.0, 6.0)])
+def test_the_patches_stay_within_the_cap(size):
+    scene = _cavity(6.0, 0.0)
+    scene = dc.replace(scene, pool=dc.replace(scene.pool, size=size))
+    patches = _patches(scene, patch_size_for(scene))
+    assert len(patches.area) <= MAX_PATCHES
+    # and they tile the floor and the walls under the water exactly
+    depth = scene.water.level - scene.pool.floor
+    assert patches.area.sum() == pytest.approx(size[0] * size[1] + 2 * (size[0] + size[1]) * depth)

@@ -89,3 +89,57 @@ def test_enclosure_renders_are_deterministic(gl):
                                warm_frames=1)
     for stem in first:
         assert np.array_equal(first[stem], second[stem]), stem
+
+
+PROBE = """#version 450 core
+#include "lib/patterns.glsl"
+#include "lib/lighting.glsl"
+uniform vec2 pool_half;
+#include <variant:trapping>
+in vec3 in_p;
+in vec3 in_n;
+out vec3 out_indirect;
+uniform int material;
+void main() {
+    // what the shading adds, plus the ambient term it replaces: the lookup itself
+    out_indirect = underwater_indirect(material, in_p, in_n)
+                 + PI * mat_phong[material].z * sky_radiance;
+}
+"""
+
+
+@pytest.mark.parametrize("name", ["pond", "pool"])
+def test_the_lookup_reads_every_block_where_the_model_put_it(gl, name):
+    # at every patch centre of the floor and of the four walls the shader's lookup (texel
+    # centres: no interpolation) returns that patch's indirect irradiance
+    import dataclasses
+
+    from glsl_probe import transform
+
+    from realtime.gpu_scene import scene_uniforms
+    from realtime.passes.trapped_light import trapped_light_atlas
+    from realtime.trapping import _patches, patch_size_for
+
+    scene = load_scene(name)
+    if name == "pond":  # a pool that is not square
+        scene = dataclasses.replace(scene, pool=dataclasses.replace(scene.pool,
+                                                                    size=(5.0, 11.0)))
+    light = trapped_light(scene)
+    patches = _patches(scene, patch_size_for(scene))
+    want = np.concatenate([light.floor_indirect.reshape(-1, 3)]
+                          + [w.reshape(-1, 3) for w in light.walls_indirect])
+    atlas, table = trapped_light_atlas(light)
+    texture = gl.texture((atlas.shape[1], atlas.shape[0]), 3, atlas.tobytes(), dtype="f4")
+    texture.use(location=0)
+    names = sorted(scene.materials)
+    uniforms = {**scene_uniforms(scene, names), "trapped_block": table, "trapped_light": 0,
+                "trapped_heights": (light.floor, light.level),
+                "material": names.index(scene.pool.floor_material)}
+    inputs = np.concatenate([patches.centre, patches.normal], axis=1)
+    try:
+        got = transform(gl, PROBE, {"trapping": "enclosure"}, uniforms, inputs, "3f 3f",
+                        ("in_p", "in_n"), ("out_indirect",), floats=3)
+    finally:
+        texture.release()
+    np.testing.assert_allclose(got, want, rtol=1e-5, atol=1e-6)
+    assert np.ptp(want[:, 0]) > 0.01 * want[:, 0].max()  # the blocks really differ
