@@ -8,12 +8,12 @@ the rectangle that holds the pixels with the highest relative error, and each ha
 there become the sample-count-weighted mean of its own first and second pass.
 
 A region chosen from the very samples it then re-weights would bias them: a pixel whose own
-first pass came out high would pull the region over itself and be scaled down. So each half is
-rendered as two quarters, and the region each half refines is chosen from the *other* half's
-two quarters alone (their difference is that half's error): independent of the samples it
-re-weights, so every pixel stays an unbiased estimate (more samples of the same integrand;
+first pass came out high would pull the region over itself and be scaled down. So the region
+is chosen from a pilot: two small renders of ``PILOT_SPP`` samples of their own (one per
+photon half), whose difference is the pilot's error, independent of every sample the region
+re-weights. Each pixel stays an unbiased estimate (more samples of the same integrand;
 nothing is denoised or filtered), and the halves' difference still estimates the error of
-their mean.
+their mean. The pilot's own samples are not kept.
 
 Relative error: sigma / (L + 0.05), the error as the tone-mapped image sees it (in linear
 units near 1); its square is smoothed over a window of about a thirty-second of the image's
@@ -25,7 +25,7 @@ give (a uniformly noisy image gains nothing from a region).
 
 Example::
 
-    box = noisiest_region(quarter_1, quarter_2)    # (x, y, width, height) or None
+    box = noisiest_region(pilot_a, pilot_b)    # (x, y, width, height) or None
 """
 
 from __future__ import annotations
@@ -34,6 +34,7 @@ import numpy as np
 
 CONCENTRATION = 1.25
 FLOOR = 0.05
+PILOT_SPP = 4  # per pilot render: 2 x 2 strata
 
 
 def window(shape) -> int:

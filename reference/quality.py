@@ -43,7 +43,7 @@ PRESETS = {
     "standard": Quality("standard", spp=128, term_spp=32, photons=1 << 26,
                         water_resolution=1024, caustic_texels_per_metre=32.0,
                         albedo_texels_per_metre=128.0, shadow_rays=8, max_depth=12,
-                        adaptive_spp=96),
+                        adaptive_spp=112),
     "paper": Quality("paper", spp=512, term_spp=256, photons=1 << 28, water_resolution=2048,
                      caustic_texels_per_metre=96.0, albedo_texels_per_metre=256.0,
                      shadow_rays=32, max_depth=24),

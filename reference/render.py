@@ -120,14 +120,12 @@ def render_reference(scene: Scene, out_dir, *, size=None, quality="standard", se
 
     view = WaterPathIntegrator(hybrid.water, scene.water, max_depth=q.max_depth, sun=scene.sun)
     lap("hybrid_build")
-    refine = q.adaptive_spp >= 2
-    halves = view_halves(mi, hybrid, view, use_half, spp=q.spp, seed=seed, quarters=refine)
-    halves, quarters = halves[:2], halves[2:]
+    halves = view_halves(mi, hybrid, view, use_half, spp=q.spp, seed=seed)
     lap("view_render")
-    regions = None
-    if refine:
-        regions = refine_noisiest(mi, scene, size, hybrid, view, use_half, halves, quarters,
-                                  spp=q.spp, extra_spp=q.adaptive_spp, seed=seed)
+    region = None
+    if q.adaptive_spp >= 2:
+        region = refine_noisiest(mi, scene, size, hybrid, view, use_half, halves, spp=q.spp,
+                                 extra_spp=q.adaptive_spp, seed=seed)
         lap("view_refine")
     solids = build_scene(scene, parts, "solids", **common)
     images = terms.pixel_terms(scene, hybrid, solids, parts, cgrids, caustics, size,
@@ -145,9 +143,8 @@ def render_reference(scene: Scene, out_dir, *, size=None, quality="standard", se
         "renderer": "reference", "scene": scene.name, "size": list(size),
         "variant": mi.variant(), "quality": q.name, "seed": seed, "spp": q.spp,
         "term_spp": q.term_spp,
-        "refined": ({"regions": [list(r) if r is not None else None for r in regions],
-                     "spp": 2 * (q.adaptive_spp // 2)}
-                    if regions is not None and any(r is not None for r in regions) else None),
+        "refined": ({"region": list(region), "spp": 2 * (q.adaptive_spp // 2)}
+                    if region is not None else None),
         "photons": caustics.photons, "photon_paths_per_second": round(caustics.paths_per_second),
         "photon_tallies": caustics.tallies, "settings": q.as_dict(),
         "timings": timings, "total_ms": total_ms, "noise": noise,
@@ -159,50 +156,45 @@ def render_reference(scene: Scene, out_dir, *, size=None, quality="standard", se
     return meta
 
 
-def view_halves(mi, hybrid, view, use_half, *, spp: int, seed: int,
-                quarters: bool = False) -> list[np.ndarray]:
+def view_halves(mi, hybrid, view, use_half, *, spp: int, seed: int) -> list[np.ndarray]:
     """The view (glint included) in two independent halves of ``spp / 2`` samples, each with
-    its own photon and shadow-ray half; (h, w, 3) each. With ``quarters`` each half is
-    rendered as two quarters of ``spp / 4`` (their mean is the half), returned as
-    [half 0, half 1, (quarter, quarter) of half 0, (quarter, quarter) of half 1]."""
-    halves, parts = [], []
+    its own photon and shadow-ray half; (h, w, 3) each."""
+    halves = []
     for k in range(2):
         use_half(k)
-        if not quarters:
-            image = mi.render(hybrid.scene, integrator=view, spp=max(1, spp // 2),
-                              seed=2 * seed + k)
-            halves.append(np.array(image, np.float64)[..., :3])
-            continue
-        pair = tuple(np.array(mi.render(hybrid.scene, integrator=view, spp=max(1, spp // 4),
-                                        seed=(2 * seed + k) * 2 + j + 0x3C6EF372),
-                              np.float64)[..., :3] for j in range(2))
-        parts.append(pair)
-        halves.append(0.5 * (pair[0] + pair[1]))
-    return halves + parts
+        image = mi.render(hybrid.scene, integrator=view, spp=max(1, spp // 2),
+                          seed=2 * seed + k)
+        halves.append(np.array(image, np.float64)[..., :3])
+    return halves
 
 
-def refine_noisiest(mi, scene, size, hybrid, view, use_half, halves, quarters, *, spp: int,
+def refine_noisiest(mi, scene, size, hybrid, view, use_half, halves, *, spp: int,
                     extra_spp: int, seed: int):
     """Add ``extra_spp`` samples per pixel (half to each half, each with its own photon half)
-    where the view is noisiest (``reference.adaptive``), in place: half k's rectangle is
-    chosen from the other half's two ``quarters``, so it is independent of the samples it
-    re-weights. Returns the two rectangles (None for a half left as it was)."""
-    from reference.adaptive import merge, noisiest_region
+    where the view is noisiest (``reference.adaptive``), in place. The rectangle is chosen
+    from a pilot: two renders of ``PILOT_SPP`` samples of their own, one per photon half, so
+    it is independent of every sample it re-weights. Returns the rectangle, or None."""
+    from reference.adaptive import PILOT_SPP, merge, noisiest_region
     from reference.mitsuba_scene import sensor_dict
 
-    per_half = extra_spp // 2
-    regions = [noisiest_region(*quarters[1 - k]) for k in range(2)]
-    for k, region in enumerate(regions):
-        if region is None:
-            continue
+    pilot = []
+    for k in range(2):
         use_half(k)
-        sensor = mi.load_dict(sensor_dict(scene, size, per_half, crop=region))
+        pilot.append(np.array(mi.render(hybrid.scene, integrator=view, spp=PILOT_SPP,
+                                        seed=(2 * seed + k) ^ 0x3C6EF372), np.float64)[..., :3])
+    region = noisiest_region(pilot[0], pilot[1])
+    if region is None:
+        return None
+    per_half = extra_spp // 2
+    sensor = mi.load_dict(sensor_dict(scene, size, per_half, crop=region))
+    for k in range(2):
+        use_half(k)
         # seeds of their own: no sample of the first pass is drawn again
         image = mi.render(hybrid.scene, sensor=sensor, integrator=view, spp=per_half,
                           seed=(2 * seed + k) ^ 0x5BD1E995)
-        halves[k] = merge(halves[k], 2 * max(1, spp // 4), np.array(image, np.float64)[..., :3],
+        halves[k] = merge(halves[k], max(1, spp // 2), np.array(image, np.float64)[..., :3],
                           per_half, region)
-    return regions
+    return region
 
 
 def write_outputs(out_dir: Path, images: dict[str, np.ndarray]) -> dict[str, float]:

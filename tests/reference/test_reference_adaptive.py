@@ -54,8 +54,8 @@ def test_non_finite_halves_are_left_to_the_renders_own_check():
 
 
 @pytest.mark.mitsuba
-def test_each_half_is_refined_where_the_other_half_says(tmp_path, preview_quality, flat_render,
-                                                         monkeypatch):
+def test_the_rectangle_comes_from_a_pilot_and_only_it_changes(tmp_path, preview_quality,
+                                                              flat_render, monkeypatch):
     # the flat scene: the sunlit deck converges fast, the floor seen through the water does not
     import reference.adaptive as adaptive
     import reference.render as render
@@ -65,25 +65,29 @@ def test_each_half_is_refined_where_the_other_half_says(tmp_path, preview_qualit
     assert plain_meta["refined"] is None  # preview adds no samples
     first, judged = [], []
     view_halves, choose = render.view_halves, adaptive.noisiest_region
-    monkeypatch.setattr(render, "view_halves", lambda *a, **k: first.extend(
-        np.copy(x) if isinstance(x, np.ndarray) else x for x in view_halves(*a, **k)) or first)
+    def keep_first_pass(*args, **kwargs):
+        halves = view_halves(*args, **kwargs)
+        first.extend(np.copy(h) for h in halves)  # before the second pass re-weights them
+        return halves
+
+    monkeypatch.setattr(render, "view_halves", keep_first_pass)
     monkeypatch.setattr(adaptive, "noisiest_region",
-                        lambda q1, q2: judged.append((q1, q2)) or choose(q1, q2))
+                        lambda a, b: judged.append((a, b)) or choose(a, b))
     quality = dataclasses.replace(preview_quality, adaptive_spp=32)
     meta = render_reference(scene, tmp_path, size=(40, 32), quality=quality)
-    half_0, half_1, quarters_0, quarters_1 = first
-    # half 0's rectangle is judged from half 1's quarters, and the other way round
-    np.testing.assert_allclose(0.5 * (judged[0][0] + judged[0][1]), half_1)
-    np.testing.assert_allclose(0.5 * (judged[1][0] + judged[1][1]), half_0)
-    assert quarters_0[0].shape == half_0.shape and not np.array_equal(*quarters_0)
+    half_0, half_1 = first
+    # judged from two renders of their own: neither is a half, and they differ
+    (pilot_a, pilot_b), = judged
+    for pilot in (pilot_a, pilot_b):
+        assert pilot.shape == half_0.shape
+        assert not np.allclose(pilot, half_0) and not np.allclose(pilot, half_1)
+    assert not np.array_equal(pilot_a, pilot_b)
     assert meta["refined"] is not None and meta["refined"]["spp"] == 32
+    x, y, w, h = meta["refined"]["region"]
+    assert 0 <= x < x + w <= 40 and 0 <= y < y + h <= 32 and w * h < 40 * 32
     inside = np.zeros((32, 40), bool)
-    for region in meta["refined"]["regions"]:
-        assert region is not None
-        x, y, w, h = region
-        assert 0 <= x < x + w <= 40 and 0 <= y < y + h <= 32 and w * h < 40 * 32
-        inside[y:y + h, x:x + w] = True
-    # the first pass unchanged outside both rectangles, more samples inside
+    inside[y:y + h, x:x + w] = True
+    # the first pass unchanged outside the rectangle, more samples inside
     final = read_exr(tmp_path / "final.exr")
     before = 0.5 * (half_0 + half_1)
     np.testing.assert_allclose(final[~inside], before[~inside], rtol=1e-5, atol=1e-6)
