@@ -121,13 +121,13 @@ def register(render, bench, validate, study) -> None:
         if preset is not None and preset != "seed":
             resolve_preset(preset)  # an unknown name is a one-line error before any work
             presets += (preset,)
-        rows = run_bench(load_scene(scene), sizes=parse_ints(sizes, "--sizes"),
+        loaded = load_scene(scene)
+        rows = run_bench(loaded, sizes=parse_ints(sizes, "--sizes"),
                          levels=parse_ints(levels, "--levels") if levels else (),
                          level_size=level_size, repeats=repeats, warmup=warmup,
                          presets=presets)
         typer.echo(format_rows(rows))
         if len(presets) > 1:
-            loaded = load_scene(scene)
             for size in parse_ints(sizes, "--sizes"):
                 typer.echo(format_interleaved(
                     interleaved_totals(loaded, size, presets, frames=2 * repeats,

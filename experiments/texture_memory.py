@@ -21,7 +21,7 @@ Example::
 from __future__ import annotations
 
 from scene.errors import UserError
-from scene.memory_budget import MIB, memory_budget
+from scene.memory_budget import MIB, memory_budget, within_budget
 
 ENV = "WATERBENCH_TEXTURE_MEMORY_MB"
 SCREEN_TARGETS = 16
@@ -51,16 +51,15 @@ def budget_bytes() -> int:
 
 def check_fits(scene, size, budget: int | None = None) -> int:
     """The estimate in bytes; ``TextureMemoryError`` naming the knob when above budget."""
-    parts = estimate(scene, size)
-    total = sum(parts.values())
     budget = budget_bytes() if budget is None else budget
-    if total > budget:
-        knob, largest = max(parts.items(), key=lambda item: item[1])
-        raise TextureMemoryError(
+
+    def refuse(total: int, knob: str, largest: int) -> TextureMemoryError:
+        return TextureMemoryError(
             f"{knob}: the real-time textures would need about {total / MIB:.0f} MiB "
             f"({largest / MIB:.0f} MiB for {knob}), above the budget of {budget / MIB:.0f} MiB "
             f"(half the available memory, or {ENV}); lower {knob}")
-    return total
+
+    return within_budget(estimate(scene, size), budget, refuse)
 
 
 def check_spec_fits(spec: dict) -> int:

@@ -115,12 +115,16 @@ def _grid(n_rows, n_cols, origin, row_axis, col_axis, row_step, col_step):
             + cols[..., None] * col_step * np.asarray(col_axis)).reshape(-1, 3)
 
 
+def _cuts(extent: float, size: float) -> int:
+    """Patches of at most ``size`` along ``extent``, and at least two."""
+    return max(2, int(np.ceil(extent / size)))
+
+
 def _patches(scene: Scene, patch_size: float) -> _Patches:
     pool, level = scene.pool, scene.water.level
     hx, hz = 0.5 * pool.size[0], 0.5 * pool.size[1]
     depth = level - pool.floor
-    nx, nz = (max(2, int(np.ceil(2.0 * h / patch_size))) for h in (hx, hz))
-    ny = max(2, int(np.ceil(depth / patch_size)))
+    nx, nz, ny = (_cuts(extent, patch_size) for extent in (2.0 * hx, 2.0 * hz, depth))
     dx, dz, dy = 2.0 * hx / nx, 2.0 * hz / nz, depth / ny
     y0 = pool.floor
     parts = [  # (centres, normal, patch area, material, rows, columns)
@@ -200,7 +204,7 @@ def _sky_through_surface(scene: Scene, patches: _Patches, lid_step: float) -> np
     """(N, 3): the sky's irradiance through the still surface at the patch centres."""
     pool, water = scene.pool, scene.water
     hx, hz = 0.5 * pool.size[0], 0.5 * pool.size[1]
-    nx, nz = (max(2, int(np.ceil(2.0 * h / lid_step))) for h in (hx, hz))
+    nx, nz = (_cuts(2.0 * h, lid_step) for h in (hx, hz))
     lid = _grid(nz, nx, (-hx, water.level, -hz), (0, 0, 1), (1, 0, 0), 2 * hz / nz, 2 * hx / nx)
     area = np.full(len(lid), 4.0 * hx * hz / len(lid))
     down = np.tile([0.0, -1.0, 0.0], (len(lid), 1))
@@ -244,9 +248,7 @@ def patch_size_for(scene: Scene, patch_size: float | None = None) -> float:
         raise ValueError("no water in the pool: nothing is trapped")
     size = 0.5 * depth if patch_size is None else float(patch_size)
     while True:
-        # as _patches cuts them: at least two along every side
-        nx, nz, ny = (max(2, int(np.ceil(extent / size)))
-                      for extent in (pool.size[0], pool.size[1], depth))
+        nx, nz, ny = (_cuts(extent, size) for extent in (pool.size[0], pool.size[1], depth))
         if nx * nz + 2 * (nx + nz) * ny <= MAX_PATCHES:
             return size
         size *= 1.1

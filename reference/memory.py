@@ -31,7 +31,7 @@ from __future__ import annotations
 
 from reference.errors import ReferenceUserError
 from reference.quality import Quality, preset
-from scene.memory_budget import MIB, memory_budget
+from scene.memory_budget import MIB, memory_budget, within_budget
 
 ENV = "WATERBENCH_REFERENCE_MEMORY_MB"
 FIXED_BYTES = 600 * MIB
@@ -81,17 +81,16 @@ def check_fits(scene, size, quality, budget: int | None = None) -> int:
     budget. ``quality`` is a preset's name or a ``Quality``."""
     q = quality if isinstance(quality, Quality) else preset(quality)
     size = tuple(int(s) for s in size)
-    parts = estimate(scene, size, q)
-    total = sum(parts.values())
     budget = budget_bytes() if budget is None else budget
-    if total > budget:
-        part, largest = max(parts.items(), key=lambda item: item[1])
-        raise ReferenceMemoryError(
+
+    def refuse(total: int, part: str, largest: int) -> ReferenceMemoryError:
+        return ReferenceMemoryError(
             f"{KNOBS[part]}: the reference at {size[0]}x{size[1]}, {q.name} quality would "
             f"need about {total / MIB:.0f} MiB ({largest / MIB:.0f} MiB for the {part}), above "
             f"the budget of {budget / MIB:.0f} MiB (90 % of the available memory, or {ENV}); "
             f"lower {KNOBS[part]}")
-    return total
+
+    return within_budget(estimate(scene, size, q), budget, refuse)
 
 
 def check_spec_fits(spec: dict) -> int:

@@ -156,14 +156,18 @@ def render_reference(scene: Scene, out_dir, *, size=None, quality="standard", se
     return meta
 
 
-def view_halves(mi, hybrid, view, use_half, *, spp: int, seed: int) -> list[np.ndarray]:
+def view_halves(mi, hybrid, view, use_half, *, spp: int, seed: int, salt: int = 0,
+                sensor=None) -> list[np.ndarray]:
     """The view (glint included) in two independent halves of ``spp / 2`` samples, each with
-    its own photon and shadow-ray half; (h, w, 3) each."""
+    its own photon and shadow-ray half; (h, w, 3) each. A pass that must not draw these
+    samples again passes a ``salt`` of its own (its seeds are (2 seed + k) ^ salt); a
+    ``sensor`` of the same camera renders only its film's crop."""
     halves = []
     for k in range(2):
         use_half(k)
+        extra = {} if sensor is None else {"sensor": sensor}
         image = mi.render(hybrid.scene, integrator=view, spp=max(1, spp // 2),
-                          seed=2 * seed + k)
+                          seed=(2 * seed + k) ^ salt, **extra)
         halves.append(np.array(image, np.float64)[..., :3])
     return halves
 
@@ -177,23 +181,17 @@ def refine_noisiest(mi, scene, size, hybrid, view, use_half, halves, *, spp: int
     from reference.adaptive import PILOT_SPP, merge, noisiest_region
     from reference.mitsuba_scene import sensor_dict
 
-    pilot = []
-    for k in range(2):
-        use_half(k)
-        pilot.append(np.array(mi.render(hybrid.scene, integrator=view, spp=PILOT_SPP,
-                                        seed=(2 * seed + k) ^ 0x3C6EF372), np.float64)[..., :3])
-    region = noisiest_region(pilot[0], pilot[1])
+    pilot = view_halves(mi, hybrid, view, use_half, spp=2 * PILOT_SPP, seed=seed,
+                        salt=0x3C6EF372)
+    region = noisiest_region(*pilot)
     if region is None:
         return None
     per_half = extra_spp // 2
     sensor = mi.load_dict(sensor_dict(scene, size, per_half, crop=region))
+    second = view_halves(mi, hybrid, view, use_half, spp=2 * per_half, seed=seed,
+                         salt=0x5BD1E995, sensor=sensor)
     for k in range(2):
-        use_half(k)
-        # seeds of their own: no sample of the first pass is drawn again
-        image = mi.render(hybrid.scene, sensor=sensor, integrator=view, spp=per_half,
-                          seed=(2 * seed + k) ^ 0x5BD1E995)
-        halves[k] = merge(halves[k], max(1, spp // 2), np.array(image, np.float64)[..., :3],
-                          per_half, region)
+        halves[k] = merge(halves[k], max(1, spp // 2), second[k], per_half, region)
     return region
 
 

@@ -2,7 +2,8 @@
 (``MemAvailable`` of ``/proc/meminfo``), or a number of MiB set in an environment variable.
 
 The real-time texture estimate (``experiments.texture_memory``) and the reference's estimate
-(``reference.memory``) both ask here, each with its own variable, fraction and error class.
+(``reference.memory``) both ask here, each with its own variable, fraction and error class,
+and both refuse through ``within_budget``.
 
 Example::
 
@@ -44,3 +45,13 @@ def memory_budget(env: str, fraction: float, fallback_mib: int, error: type[Exce
     if available is None:
         return fallback_mib * MIB
     return int(available * fraction)
+
+
+def within_budget(parts: dict[str, int], budget: int, refuse) -> int:
+    """The total of an estimate's ``parts`` (bytes); above ``budget``, raises
+    ``refuse(total, name, size)`` of its largest part (an exception naming what to lower)."""
+    total = sum(parts.values())
+    if total > budget:
+        name, largest = max(parts.items(), key=lambda item: item[1])
+        raise refuse(total, name, largest)
+    return total

@@ -67,7 +67,8 @@ def test_the_rectangle_comes_from_a_pilot_and_only_it_changes(tmp_path, preview_
     view_halves, choose = render.view_halves, adaptive.noisiest_region
     def keep_first_pass(*args, **kwargs):
         halves = view_halves(*args, **kwargs)
-        first.extend(np.copy(h) for h in halves)  # before the second pass re-weights them
+        if not first:  # the first call is the first pass (then the pilot and the second)
+            first.extend(np.copy(h) for h in halves)  # before the second pass re-weights them
         return halves
 
     monkeypatch.setattr(render, "view_halves", keep_first_pass)
