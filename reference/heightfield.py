@@ -72,16 +72,13 @@ class WaterGrid:
         cell = ((hi[0] - lo[0]) / res, (hi[2] - lo[2]) / res)
         block = max(1, res // MAP_BLOCKS)
         band, reach = _band_map(quads[:, :4].reshape(res, res, 4), block, min(cell) * block)
-        faces = np.asarray(params["faces"], np.int64).reshape(-1, 3)
-        tri = pos[faces]
-        normal = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
-        rise = np.hypot(normal[:, 0], normal[:, 2]) / np.maximum(np.abs(normal[:, 1]), 1e-30)
+        rise = _steepest_rise(quads)
         return cls(res, (float(lo[0]), float(lo[1] - pad), float(lo[2])),
                    (float(hi[0]), float(hi[1] + pad), float(hi[2])),
                    (float(cell[0]), float(cell[1])),
                    mi.Float(quads.astype(np.float32).ravel()), block, band.shape[0], reach,
                    mi.Float((band + np.array([-pad, pad])).astype(np.float32).ravel()),
-                   float(rise.max()) * 1.01 + 1e-4)
+                   rise * 1.01 + 1e-4)
 
     @property
     def rect(self) -> tuple[float, float, float, float]:
@@ -189,6 +186,17 @@ class WaterGrid:
             walk &= (col >= 0) & (col < res) & (row >= 0) & (row < res)
         hit = active & (best_t < inf)
         return best_t, best_face, best_b, hit
+
+
+def _steepest_rise(quads: np.ndarray) -> float:
+    """max |grad h| over the faces [a, d, b] and [b, d, e] of every quad (rows of ``quads``:
+    heights of a, b, d, e, then x of a, b and z of a, d): each face is a plane over its right
+    triangle of the (x, z) grid, whose two legs give its slope along x and along z."""
+    h_a, h_b, h_d, h_e, x_a, x_b, z_a, z_d = quads.T
+    dx, dz = x_b - x_a, z_d - z_a
+    first = np.hypot((h_b - h_a) / dx, (h_d - h_a) / dz)
+    second = np.hypot((h_e - h_d) / dx, (h_e - h_b) / dz)
+    return float(max(first.max(), second.max()))
 
 
 def _band_map(heights: np.ndarray, block: int, block_size: float):

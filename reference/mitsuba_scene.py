@@ -35,6 +35,9 @@ from scene.optics import sun_disk_radiance
 
 SUN_DISTANCE = 5000.0  # m, the plain render's sun sphere
 RR_DEPTH = 6  # paths start (unbiased) Russian roulette after this many bounces
+# ... and survive with probability min(max(weight) / RR_WEIGHT, 0.95): a path still carrying
+# a tenth of its pixel's radiance or more is kept (bar the 5 % that bounds its length)
+RR_WEIGHT = 0.1
 
 
 @dataclass

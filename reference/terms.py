@@ -108,7 +108,9 @@ def estimate_radiance(handles: Handles, integrator: WaterPathIntegrator, rays, i
         done = 0
         while done < per_half and k > 0:
             m = min(chunk, per_half - done)
-            index = dr.gather(mi.UInt32, mi.UInt32(lanes), dr.arange(mi.UInt32, k * m) % k)
+            # k opaque: one kernel for every call, whatever its number of lanes
+            index = dr.gather(mi.UInt32, mi.UInt32(lanes),
+                              dr.arange(mi.UInt32, k * m) % dr.opaque(mi.UInt32, k))
             tiled = mi.Ray3f(dr.gather(mi.Point3f, rays.o, index),
                              dr.gather(mi.Vector3f, rays.d, index))
             sampler.seed(dr.opaque(mi.UInt32, (seed * 7919 + call * 104729 + 17) % 2**32), k * m)

@@ -120,5 +120,18 @@ def activate(requested: str | None = None):
         raise VariantError(f"this Mitsuba build has no variant {name!r}")
     if mi.variant() != name:
         mi.set_variant(name)
+    stable_kernels()
     _active = name
     return mi
+
+
+def stable_kernels() -> None:
+    """Make a kernel's code, hence its hash in Dr.Jit's on-disk kernel cache, the same in every
+    process. Dr.Jit turns a gather of 2, 4 or 8 neighbouring values into one packet load only
+    when the source array is 64-byte aligned, and arrays made from numpy keep numpy's memory,
+    whose alignment changes from run to run: the same render then compiled different code in
+    every process (about a second per kernel, seven kernels per reference). Separate gathers
+    are as fast here (same timings with and without packets) and always the same code."""
+    import drjit as dr
+
+    dr.set_flag(dr.JitFlag.PacketOps, False)

@@ -21,7 +21,12 @@ nothing else:
   crosses it. Under the water most emitted power (the sky, the sunlit deck) lies behind that
   surface, so an emitter sample there would almost always be blocked: diffuse vertices under
   the water sample the BSDF only, and the emission they meet counts with weight 1;
-- Russian roulette on the path weight after ``rr_depth`` vertices, at most ``max_depth``;
+- Russian roulette after ``rr_depth`` vertices, at most ``max_depth``: a path survives with
+  probability min(max(weight) / ``rr_weight``, 0.95) and is divided by it. Its weight is the
+  share of its pixel's radiance it can still carry, so a path under the water that keeps a
+  tenth or more of it (``RR_WEIGHT``) survives (bar the 5 % that bound its length); roulette on
+  the bare weight killed those and multiplied the survivors, which made most of the water's
+  noise (on the pool, the same samples are 2.3 times less noisy this way for 15 % more time);
 - the camera ray's first intersection is traced once and shared by both branches of the split.
 
 The sun itself is no emitter of the hybrid scene (its light is in the receivers' emission and in
@@ -44,7 +49,7 @@ import drjit as dr  # imported after reference.variant.activate() (it sets DRJIT
 import mitsuba as mi
 
 from reference.dielectric import interface
-from reference.mitsuba_scene import RR_DEPTH
+from reference.mitsuba_scene import RR_DEPTH, RR_WEIGHT
 from scene.model import Sun, Water
 from scene.optics import sun_disk_radiance
 
@@ -69,13 +74,14 @@ def _mis(a, b):
 
 class WaterPathIntegrator(mi.SamplingIntegrator):
     def __init__(self, water_shape, water: Water, *, max_depth: int, rr_depth: int = RR_DEPTH,
-                 split_first: bool = True, sun: Sun | None = None):
+                 rr_weight: float = RR_WEIGHT, split_first: bool = True, sun: Sun | None = None):
         super().__init__(mi.Properties())
         self.water_key = shape_key(water_shape)
         self.ior = float(water.ior)
         self.sigma = [float(s) for s in water.absorption]
         self.max_depth = int(max_depth)
         self.rr_depth = int(rr_depth)
+        self.rr_weight = float(rr_weight)
         self.split_first = bool(split_first)
         # the glint needs the split (its mirror branch); as (direction, cos alpha, radiance),
         # plain floats (Dr.Jit values made here would change the kernels' hashes)
@@ -192,7 +198,8 @@ class WaterPathIntegrator(mi.SamplingIntegrator):
         depth = depth + 1
 
         # Russian roulette on the path weight
-        survive = dr.select(depth >= self.rr_depth, dr.minimum(dr.max(weight), 0.95), 1.0)
+        survive = dr.select(depth >= self.rr_depth,
+                            dr.minimum(dr.max(weight) / self.rr_weight, 0.95), 1.0)
         alive = sampler.next_1d(go_on) < survive
         weight = dr.select(alive, weight / dr.maximum(survive, 1e-8), 0.0)
         active = go_on & alive & (dr.max(weight) > 0.0)

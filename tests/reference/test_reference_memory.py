@@ -15,7 +15,8 @@ def test_the_estimate_grows_with_what_the_render_holds():
     pool = load_scene("pool")
     small = estimate(pool, (64, 64), preset("preview"))
     big = estimate(pool, (256, 256), preset("standard"))
-    assert big["view"] == 256 * 256 * 64 * small["view"] // (64 * 64 * 8)
+    per_half = preset("standard").spp // 2, preset("preview").spp // 2  # lanes per pixel
+    assert big["view"] == 256 * 256 * per_half[0] * small["view"] // (64 * 64 * per_half[1])
     assert big["water"] == 16 * small["water"]  # 1024^2 quads against 256^2
     assert big["textures"] > small["textures"] > 0
     # the model errs high of what was measured on this machine (peak RSS, MiB)

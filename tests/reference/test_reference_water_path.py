@@ -8,7 +8,7 @@ import dataclasses
 
 import numpy as np
 import pytest
-from reference_scenes import small_pool
+from reference_scenes import hybrid_scene, small_pool
 
 from scene.loading import load_scene
 from scene.optics import fresnel_dielectric, reflect, refract, sun_disk_mean_cosine
@@ -49,46 +49,31 @@ def test_interface_is_scene_optics_on_both_sides_and_past_the_critical_angle():
     np.testing.assert_array_equal(np.asarray(face.entering), entering)
 
 
-def hybrid_scene(scene, size, quality):
-    """The hybrid scene of ``render_reference`` with one photon half as its emission."""
+@pytest.fixture(scope="module")
+def wavy_hybrid(preview_quality):
+    """The small wavy absorbing pool's hybrid scene at 16 x 16, and its water pixels."""
     from reference.variant import activate
 
     activate()
-    from reference import light_tracer
-    from reference.direct_light import direct_irradiance
-    from reference.emission import emission_textures
-    from reference.mitsuba_scene import build_scene
-    from reference.parts import TexelGrid, albedo_texture, has_pattern, receiver_parts
-
-    q = quality
-    parts = receiver_parts(scene)
-    cgrids = {p.name: TexelGrid.for_part(p, q.caustic_texels_per_metre) for p in parts}
-    egrids = {p.name: TexelGrid.for_part(p, q.albedo_texels_per_metre) for p in parts}
-    albedos = {p.name: albedo_texture(scene, p, egrids[p.name]) for p in parts
-               if has_pattern(scene, p)}
-    common = dict(size=size, spp=q.spp, max_depth=q.max_depth,
-                  water_resolution=q.water_resolution, albedo_textures=albedos)
-    tracer = build_scene(scene, parts, "tracer", **common)
-    caustics = light_tracer.trace_caustics(scene, tracer, parts, cgrids, photons=q.photons)
-    direct = {p.name: direct_irradiance(scene, tracer, p, egrids[p.name], rays=4)
-              for p in parts}
-    emit = emission_textures(scene, parts, cgrids, egrids, albedos, caustics.relative, direct)
-    return build_scene(scene, parts, "hybrid", emission_textures=emit, **common)
-
-
-@pytest.mark.slow
-def test_water_path_renders_the_volpath_image_with_less_noise_on_the_water(preview_quality):
-    from reference.variant import activate
-
-    mi = activate()
     from reference.terms import pixel_rays, shape_index
-    from reference.water_path import WaterPathIntegrator
 
     scene = small_pool(waves=True, absorption=(0.3, 0.15, 0.1))
     size = (16, 16)
     hybrid = hybrid_scene(scene, size, preview_quality)
     si = hybrid.scene.ray_intersect(pixel_rays(hybrid.scene.sensors()[0], size))
-    water = (shape_index(hybrid, list(hybrid.parts), si) == len(hybrid.parts)).reshape(16, 16)
+    water = (shape_index(hybrid, list(hybrid.parts), si) == len(hybrid.parts)).reshape(size)
+    return scene, hybrid, water
+
+
+@pytest.mark.slow
+def test_water_path_renders_the_volpath_image_with_less_noise_on_the_water(wavy_hybrid,
+                                                                            preview_quality):
+    from reference.variant import activate
+
+    mi = activate()
+    from reference.water_path import WaterPathIntegrator
+
+    scene, hybrid, water = wavy_hybrid
     assert 60 < water.sum() < 200
     integrators = {"volpath": None,
                    "water_path": WaterPathIntegrator(hybrid.water, scene.water,
@@ -136,6 +121,13 @@ def test_locate_is_the_vertical_hit_and_steep_rays_never_meet_the_water_again():
         np.asarray(bary.x) + np.asarray(bary.y) < 0.999)
     assert np.mean(np.asarray(face)[inside] == np.asarray(hit_face)[inside]) == 1.0
     assert np.all(to_np(normal)[:, 1] > 0.9)
+    # the slope is the steepest face's |grad h|, as the faces' own normals give it
+    params = mi.traverse(tracer.water)
+    tri = np.asarray(params["vertex_positions"], np.float64).reshape(-1, 3)[
+        np.asarray(params["faces"], np.int64).reshape(-1, 3)]
+    up = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+    steepest = np.max(np.hypot(up[:, 0], up[:, 2]) / np.abs(up[:, 1]))
+    assert grid.slope == pytest.approx(steepest * 1.01 + 1e-4, rel=1e-9)
     # directions just steeper than the steepest face, up and down, leave for good; shallower
     # ones come back often
     azimuth = rng.uniform(0.0, 2.0 * np.pi, n)
@@ -180,3 +172,31 @@ def test_a_large_sun_delivers_its_irradiance_to_open_ground_and_to_the_water():
         results[radius] = trace_caustics(scene, tracer, parts, grids, photons=1 << 22)
     ratio = np.array(results[6.0].tallies["incident"]) / results[0.267].tallies["incident"]
     np.testing.assert_allclose(ratio, 1.0, atol=1e-3)
+
+
+def test_roulette_keeps_paths_that_still_carry_light_and_changes_no_mean(wavy_hybrid):
+    """Russian roulette with survival min(max(weight) / rr_weight, 0.95): the same mean as
+    roulette on the bare weight (both unbiased), and less noise, because a path under the
+    water that keeps a fair share of its pixel's radiance is no longer killed and re-weighted
+    by its own small weight."""
+    from reference.variant import activate
+
+    mi = activate()
+    import drjit as dr
+
+    from reference.water_path import WaterPathIntegrator
+
+    scene, hybrid, water = wavy_hybrid
+    stats = {}
+    for rr_weight in (1.0, 0.1):
+        # roulette from the second vertex on, so that it decides most paths' length
+        view = WaterPathIntegrator(hybrid.water, scene.water, max_depth=8, rr_depth=2,
+                                   rr_weight=rr_weight)
+        images = np.array([np.array(mi.render(hybrid.scene, integrator=view, spp=64,
+                                              seed=dr.opaque(mi.UInt32, 70 + k)))[..., :3]
+                           for k in range(6)], np.float64)
+        stats[rr_weight] = images.mean(0), images.std(0, ddof=1) / np.sqrt(6)
+    (a, sa), (b, sb) = stats[1.0], stats[0.1]
+    se = np.sqrt(np.sum(sa[water] ** 2 + sb[water] ** 2)) / sa[water].size
+    assert abs(b[water].mean() - a[water].mean()) < 4.0 * se
+    assert np.sqrt(np.mean(sb[water] ** 2)) < 0.8 * np.sqrt(np.mean(sa[water] ** 2))
