@@ -94,19 +94,6 @@ def register(render: typer.Typer, bench: typer.Typer, validate: typer.Typer,
             if seeds >= 2:
                 typer.echo(seed_to_seed_line(Path(tmp) / "seed0", Path(tmp) / "seed1"))
 
-    def seed_to_seed_line(first: Path, second: Path) -> str:
-        """The reference's own noise: composite SSIM of two seeds (all pixels and the water)
-        and the mean radiance of each, as the study's noise floor measures it."""
-        from experiments.metrics import ssim_image
-        from scene.images import read_exr
-
-        a, b = read_exr(first / "final.exr"), read_exr(second / "final.exr")
-        water = read_exr(first / "water_mask.exr") > 0.5
-        means = [", ".join(f"{v:.5f}" for v in img.reshape(-1, 3).mean(0)) for img in (a, b)]
-        return (f"seed 0 vs 1: composite SSIM {ssim_image(a, b):.4f}, on the water "
-                f"{ssim_image(a, b, water):.4f}; mean radiance (r, g, b) {means[0]} vs "
-                f"{means[1]}")
-
     @validate.command("reference")
     def validate_reference_cmd(
         scene: str = typer.Option(..., "--scene"),
@@ -134,3 +121,21 @@ def register(render: typer.Typer, bench: typer.Typer, validate: typer.Typer,
                        f"plain {r['mean_plain']:.4f}  rms diff {r['rms_difference']:.4f}  "
                        f"rms noise {r['rms_noise']:.4f}  ratio {r['ratio']:.2f}  "
                        f"mean diff {r['mean_difference_in_sigma']:+.1f} sigma")
+
+
+def seed_to_seed_line(first: Path, second: Path) -> str:
+    """The reference's own noise: composite SSIM of two seeds (all pixels and the water)
+    and the mean radiance of each, as the study's noise floor measures it."""
+    import numpy as np
+
+    from experiments.metrics import ssim_image
+    from scene.images import read_exr
+
+    a, b = read_exr(first / "final.exr"), read_exr(second / "final.exr")
+    water = read_exr(first / "water_mask.exr") > 0.5
+    # summed in float64: a float32 mean of a 512^2 image is off by up to 1e-4 here
+    means = [", ".join(f"{v:.5f}" for v in img.reshape(-1, 3).astype(np.float64).mean(0))
+             for img in (a, b)]
+    return (f"seed 0 vs 1: composite SSIM {ssim_image(a, b):.4f}, on the water "
+            f"{ssim_image(a, b, water):.4f}; mean radiance (r, g, b) {means[0]} vs "
+            f"{means[1]}")

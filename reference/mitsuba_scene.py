@@ -93,6 +93,13 @@ def sensor_dict(scene: Scene, size: tuple[int, int], spp: int, crop=None) -> dic
     }
 
 
+def multijitter_count(n: int) -> int:
+    """The samples the ``multijitter`` sampler takes when asked for ``n`` (at least 1): a grid
+    of floor(sqrt n) x ceil(n / floor(sqrt n)) strata, so 32 becomes 35 and 36 stays 36."""
+    rows = max(1, math.isqrt(max(1, int(n))))
+    return rows * -(-max(1, int(n)) // rows)
+
+
 def medium_dict(scene: Scene) -> dict | None:
     sigma = [float(s) for s in scene.water.absorption]
     if max(sigma) <= 0.0:

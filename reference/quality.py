@@ -18,7 +18,8 @@ from reference.errors import ReferenceUserError
 @dataclass(frozen=True)
 class Quality:
     name: str
-    spp: int  # samples per pixel of the view (two halves)
+    spp: int  # samples per pixel of the view (two halves; each half's count is rounded up to
+    # a whole grid of strata, floor(sqrt n) x ceil(n / floor(sqrt n)): 36 per half is 6 x 6)
     term_spp: int  # samples per pixel of the reflection and refraction terms (two halves)
     photons: int  # light-traced sun paths
     water_resolution: int  # quads per side of the water mesh
@@ -40,7 +41,7 @@ PRESETS = {
     "preview": Quality("preview", spp=16, term_spp=16, photons=1 << 22, water_resolution=256,
                        caustic_texels_per_metre=16.0, albedo_texels_per_metre=64.0,
                        shadow_rays=4, max_depth=16),
-    "standard": Quality("standard", spp=64, term_spp=24, photons=1 << 26,
+    "standard": Quality("standard", spp=72, term_spp=24, photons=1 << 26,
                         water_resolution=1024, caustic_texels_per_metre=32.0,
                         albedo_texels_per_metre=128.0, shadow_rays=8, max_depth=12,
                         adaptive_spp=32),

@@ -9,8 +9,8 @@ the dielectric water with its absorbing medium; the sun itself is not an emitter
 sun path is counted twice) rendered by ``reference.water_path`` (Mitsuba's path tracing with
 both branches at the first water crossing and analytic transmittance; the sun's glint, camera
 -> water mirror -> sun disk, is its mirror branch) in two halves of ``spp / 2`` stratified
-samples, each half with its own photon and shadow-ray half; the decomposed terms at pixel
-centres (``reference.terms``).
+samples (rounded up to a count the stratified sampler takes whole), each half with its own
+photon and shadow-ray half; the decomposed terms at pixel centres (``reference.terms``).
 
 Every output ``X.exr`` gets ``X.noise.json`` (RMS standard error of the mean over the output's
 mask, estimated from the half difference; 0 for deterministic outputs) and, when stochastic,
@@ -83,7 +83,7 @@ def render_reference(scene: Scene, out_dir, *, size=None, quality="standard", se
              for p in parts}
     albedos = {p.name: albedo_texture(scene, p, egrids[p.name]) for p in parts
                if has_pattern(scene, p)}
-    common = dict(size=size, spp=max(2, q.spp // 2), max_depth=q.max_depth,
+    common = dict(size=size, spp=half_samples(q.spp), max_depth=q.max_depth,
                   water_resolution=q.water_resolution, albedo_textures=albedos,
                   water_geometry=water_mesh(scene.water, scene.pool, q.water_resolution))
     tracer = build_scene(scene, parts, "tracer", **common)
@@ -141,9 +141,10 @@ def render_reference(scene: Scene, out_dir, *, size=None, quality="standard", se
     total_ms = round((time.perf_counter() - t0) * 1000.0, 1)
     meta = {
         "renderer": "reference", "scene": scene.name, "size": list(size),
-        "variant": mi.variant(), "quality": q.name, "seed": seed, "spp": q.spp,
+        "variant": mi.variant(), "quality": q.name, "seed": seed,
+        "spp": 2 * half_samples(q.spp),
         "term_spp": q.term_spp,
-        "refined": ({"region": list(region), "spp": 2 * (q.adaptive_spp // 2)}
+        "refined": ({"region": list(region), "spp": 2 * half_samples(q.adaptive_spp)}
                     if region is not None else None),
         "photons": caustics.photons, "photon_paths_per_second": round(caustics.paths_per_second),
         "photon_tallies": caustics.tallies, "settings": q.as_dict(),
@@ -156,17 +157,25 @@ def render_reference(scene: Scene, out_dir, *, size=None, quality="standard", se
     return meta
 
 
+def half_samples(spp: int) -> int:
+    """Camera samples per pixel of each half of a view asked for ``spp`` in all: ``spp / 2``,
+    rounded up to a count the stratified sampler takes whole (``multijitter_count``)."""
+    from reference.mitsuba_scene import multijitter_count
+
+    return multijitter_count(max(1, spp // 2))
+
+
 def view_halves(mi, hybrid, view, use_half, *, spp: int, seed: int, salt: int = 0,
                 sensor=None) -> list[np.ndarray]:
-    """The view (glint included) in two independent halves of ``spp / 2`` samples, each with
-    its own photon and shadow-ray half; (h, w, 3) each. A pass that must not draw these
-    samples again passes a ``salt`` of its own (its seeds are (2 seed + k) ^ salt); a
+    """The view (glint included) in two independent halves of ``half_samples(spp)`` samples,
+    each with its own photon and shadow-ray half; (h, w, 3) each. A pass that must not draw
+    these samples again passes a ``salt`` of its own (its seeds are (2 seed + k) ^ salt); a
     ``sensor`` of the same camera renders only its film's crop."""
     halves = []
     for k in range(2):
         use_half(k)
         extra = {} if sensor is None else {"sensor": sensor}
-        image = mi.render(hybrid.scene, integrator=view, spp=max(1, spp // 2),
+        image = mi.render(hybrid.scene, integrator=view, spp=half_samples(spp),
                           seed=(2 * seed + k) ^ salt, **extra)
         halves.append(np.array(image, np.float64)[..., :3])
     return halves
@@ -186,12 +195,12 @@ def refine_noisiest(mi, scene, size, hybrid, view, use_half, halves, *, spp: int
     region = noisiest_region(*pilot)
     if region is None:
         return None
-    per_half = extra_spp // 2
+    per_half = half_samples(extra_spp)
     sensor = mi.load_dict(sensor_dict(scene, size, per_half, crop=region))
     second = view_halves(mi, hybrid, view, use_half, spp=2 * per_half, seed=seed,
                          salt=0x5BD1E995, sensor=sensor)
     for k in range(2):
-        halves[k] = merge(halves[k], max(1, spp // 2), second[k], per_half, region)
+        halves[k] = merge(halves[k], half_samples(spp), second[k], per_half, region)
     return region
 
 

@@ -23,3 +23,25 @@ def test_bench_reference_prints_rate_times_and_noise(capsys):
     noise = re.search(r"composite SSIM ([\d.]+), on the water ([\d.]+)", printed)
     assert noise, printed
     assert 0.0 < float(noise.group(1)) < 1.0  # two seeds differ, but not wholly
+
+
+def test_the_mean_radiance_is_summed_in_double_precision(tmp_path):
+    # 512^2 pixels near 0.49 with little noise, where a float32 mean drifts by about 7e-4
+    import numpy as np
+
+    from experiments.commands_reference import seed_to_seed_line
+    from scene.images import write_exr
+
+    rng = np.random.default_rng(3)
+    images = []
+    for name in ("a", "b"):
+        image = (0.49 + 0.001 * rng.standard_normal((512, 512, 3))).astype(np.float32)
+        (tmp_path / name).mkdir()
+        write_exr(tmp_path / name / "final.exr", image)
+        write_exr(tmp_path / name / "water_mask.exr", np.ones((512, 512), np.float32))
+        images.append(image)
+    line = seed_to_seed_line(tmp_path / "a", tmp_path / "b")
+    printed = re.search(r"mean radiance \(r, g, b\) ([\d., ]+) vs ([\d., ]+)$", line)
+    for image, text in zip(images, printed.groups()):
+        exact = image.reshape(-1, 3).astype(np.float64).mean(0)
+        np.testing.assert_allclose([float(v) for v in text.split(", ")], exact, atol=6e-6)

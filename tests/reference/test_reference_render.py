@@ -140,3 +140,18 @@ def test_shadows_are_binary_for_a_small_sun_and_dark_behind_walls(flat_render):
     assert np.all((shadows >= 0.0) & (shadows <= 1.0))
     assert np.mean((shadows[solid] < 0.01) | (shadows[solid] > 0.99)) > 0.95
     assert shadows[solid].max() == 1.0 and shadows[solid].min() == 0.0
+
+
+@pytest.mark.mitsuba
+def test_each_half_asks_the_stratified_sampler_for_a_count_it_takes_whole():
+    from reference.variant import activate
+
+    mi = activate()
+    from reference.mitsuba_scene import multijitter_count
+    from reference.render import half_samples
+
+    for n in range(1, 130):
+        sampler = mi.load_dict({"type": "multijitter", "sample_count": n})
+        assert multijitter_count(n) == sampler.sample_count(), n
+        assert multijitter_count(multijitter_count(n)) == multijitter_count(n)
+    assert half_samples(64) == 35 and half_samples(72) == 36 and half_samples(16) == 8
