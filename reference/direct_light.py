@@ -20,6 +20,7 @@ import drjit as dr  # imported after reference.variant.activate()
 import mitsuba as mi
 import numpy as np
 
+from reference.arrays import floats
 from reference.mitsuba_scene import Handles
 from reference.parts import Part, TexelGrid
 from scene.model import Scene
@@ -95,9 +96,9 @@ def direct_irradiance_halves(scene: Scene, tracer: Handles, part: Part, grid: Te
         return totals
     p, n, g = (a.reshape(-1, 3)[flat] for a in (position, normal, geo))
     offset = p + g * (1e-4 * (1.0 + np.abs(p).max(-1, keepdims=True)))
-    origin = mi.Point3f(*[mi.Float(offset[:, i].astype(np.float32)) for i in range(3)])
-    shading = mi.Vector3f(*[mi.Float(n[:, i].astype(np.float32)) for i in range(3)])
-    geometric = mi.Vector3f(*[mi.Float(g[:, i].astype(np.float32)) for i in range(3)])
+    origin = mi.Point3f(*[floats(offset[:, i]) for i in range(3)])
+    shading = mi.Vector3f(*[floats(n[:, i]) for i in range(3)])
+    geometric = mi.Vector3f(*[floats(g[:, i]) for i in range(3)])
     for half, total in enumerate(totals):
         lit_sum = dr.zeros(mi.Float, len(p))  # sum over the rays of max(0, n . omega) V
         for k in range(rays):

@@ -32,6 +32,8 @@ import drjit as dr  # imported after reference.variant.activate() (it sets DRJIT
 import mitsuba as mi
 import numpy as np
 
+from reference.arrays import floats
+
 EDGE_EPS = 1e-6  # barycentric tolerance: a ray through a shared edge hits one of the faces
 MAP_BLOCKS = 256  # blocks per side of the local band map (at most)
 REACH = 0.06  # m: rays crossing the whole wave band within this distance use the local band
@@ -76,8 +78,8 @@ class WaterGrid:
         return cls(res, (float(lo[0]), float(lo[1] - pad), float(lo[2])),
                    (float(hi[0]), float(hi[1] + pad), float(hi[2])),
                    (float(cell[0]), float(cell[1])),
-                   mi.Float(quads.astype(np.float32).ravel()), block, band.shape[0], reach,
-                   mi.Float((band + np.array([-pad, pad])).astype(np.float32).ravel()),
+                   floats(quads), block, band.shape[0], reach,
+                   floats(band + np.array([-pad, pad])),
                    rise * 1.01 + 1e-4)
 
     @property

@@ -30,6 +30,7 @@ Example::
 from __future__ import annotations
 
 from reference.errors import ReferenceUserError
+from reference.mitsuba_scene import half_samples
 from reference.quality import Quality, preset
 from scene.memory_budget import MIB, memory_budget, within_budget
 
@@ -67,7 +68,7 @@ def estimate(scene, size, quality: Quality) -> dict[str, int]:
         "fixed": FIXED_BYTES,
         "water": quality.water_resolution ** 2 * BYTES_PER_WATER_QUAD,
         "textures": texels,
-        "view": w * h * max(1, quality.spp // 2) * BYTES_PER_VIEW_SAMPLE,
+        "view": w * h * half_samples(quality.spp) * BYTES_PER_VIEW_SAMPLE,
         "pixels": w * h * BYTES_PER_PIXEL,
     }
 

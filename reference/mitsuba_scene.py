@@ -28,6 +28,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from reference.arrays import floats, uints
 from reference.parts import Part
 from scene.geometry import water_mesh
 from scene.model import Scene
@@ -59,10 +60,10 @@ def make_mesh(mi, name: str, positions, normals, uvs, faces, props):
     mesh = mi.Mesh(name, len(positions), len(faces), props=props, has_vertex_normals=True,
                    has_vertex_texcoords=True)
     params = mi.traverse(mesh)
-    params["vertex_positions"] = mi.Float(np.asarray(positions, np.float32).ravel())
-    params["vertex_normals"] = mi.Float(np.asarray(normals, np.float32).ravel())
-    params["vertex_texcoords"] = mi.Float(np.asarray(uvs, np.float32).ravel())
-    params["faces"] = mi.UInt32(np.asarray(faces, np.uint32).ravel())
+    params["vertex_positions"] = floats(positions)
+    params["vertex_normals"] = floats(normals)
+    params["vertex_texcoords"] = floats(uvs)
+    params["faces"] = uints(faces)
     params.update()
     return mesh
 
@@ -98,6 +99,13 @@ def multijitter_count(n: int) -> int:
     of floor(sqrt n) x ceil(n / floor(sqrt n)) strata, so 32 becomes 35 and 36 stays 36."""
     rows = max(1, math.isqrt(max(1, int(n))))
     return rows * -(-max(1, int(n)) // rows)
+
+
+def half_samples(spp: int) -> int:
+    """Camera samples per pixel of each half of a view asked for ``spp`` in all: ``spp / 2``
+    rounded up, then up to a count the stratified sampler takes whole (``multijitter_count``),
+    so that both halves together draw at least ``spp``."""
+    return multijitter_count(-(-max(1, int(spp)) // 2))
 
 
 def medium_dict(scene: Scene) -> dict | None:

@@ -34,6 +34,7 @@ import drjit as dr  # imported after reference.variant.activate() (it sets DRJIT
 import mitsuba as mi
 import numpy as np
 
+from reference.arrays import bools, floats, uints
 from reference.dielectric import interface
 from reference.heightfield import WaterGrid
 
@@ -57,7 +58,7 @@ def spatial_starts(rng: np.random.Generator, count: int) -> mi.UInt32:
     from the multinomial of ``count`` uniform points."""
     counts = rng.multinomial(count, np.full(CELLS * CELLS, 1.0 / (CELLS * CELLS)))
     packed = (_MORTON[0] | (_MORTON[1] << 16)).astype(np.uint32)
-    return mi.UInt32(np.repeat(packed, counts))
+    return uints(np.repeat(packed, counts))
 
 
 def cell_sample(cells: mi.UInt32, jitter: mi.Point2f) -> mi.Point2f:
@@ -114,11 +115,10 @@ class Tables:
         return cls(
             grid, handles.receiver_scene, water["faces"], water["vertex_positions"],
             water["vertex_normals"],
-            mi.UInt32(part.astype(np.uint32)), mi.Float(face_uv.astype(np.float32).ravel()),
-            mi.Float(scale.astype(np.float32)), mi.UInt32(offsets.astype(np.uint32)),
-            mi.UInt32(widths.astype(np.uint32)), mi.UInt32(heights.astype(np.uint32)),
-            mi.Bool(_sunlit_cells(pos, grid.rect, grid.lo[1], np.asarray(sun_direction, float),
-                                  sun_radius)))
+            uints(part), floats(face_uv), floats(scale), uints(offsets), uints(widths),
+            uints(heights),
+            bools(_sunlit_cells(pos, grid.rect, grid.lo[1], np.asarray(sun_direction, float),
+                                sun_radius)))
 
 
 def _sunlit_cells(tri: np.ndarray, rect, y_low: float, sun: np.ndarray,

@@ -19,8 +19,8 @@ from reference.errors import ReferenceUserError
 @dataclass(frozen=True)
 class Quality:
     name: str
-    spp: int  # samples per pixel of the view (two halves; each half's count is rounded up to
-    # a whole grid of strata, floor(sqrt n) x ceil(n / floor(sqrt n)): 36 per half is 6 x 6)
+    spp: int  # samples per pixel of the view (two halves of spp / 2 rounded up, then up to a
+    # whole grid of strata, floor(sqrt n) x ceil(n / floor(sqrt n)): 36 per half is 6 x 6)
     term_spp: int  # samples per pixel of the reflection and refraction terms (two halves)
     photons: int  # light-traced sun paths
     water_resolution: int  # quads per side of the water mesh

@@ -29,8 +29,10 @@ from pathlib import Path
 
 import numpy as np
 
+from reference.arrays import tensor
 from reference.errors import NonFiniteOutputError
 from reference.memory import check_fits as check_memory_fits
+from reference.mitsuba_scene import half_samples
 from reference.parts import TexelGrid, albedo_texture, has_pattern, receiver_parts
 from reference.quality import Quality, preset
 from reference.variant import activate
@@ -115,7 +117,7 @@ def render_reference(scene: Scene, out_dir, *, size=None, quality="standard", se
 
     def use_half(k: int) -> None:
         for name, texture in emit[k].items():
-            params[f"{name}.emitter.radiance.data"] = mi.TensorXf(texture.astype(np.float32))
+            params[f"{name}.emitter.radiance.data"] = tensor(texture)
         params.update()
 
     view = WaterPathIntegrator(hybrid.water, scene.water, max_depth=q.max_depth, sun=scene.sun)
@@ -155,14 +157,6 @@ def render_reference(scene: Scene, out_dir, *, size=None, quality="standard", se
     }
     write_json(out_dir / "meta.json", meta)
     return meta
-
-
-def half_samples(spp: int) -> int:
-    """Camera samples per pixel of each half of a view asked for ``spp`` in all: ``spp / 2``,
-    rounded up to a count the stratified sampler takes whole (``multijitter_count``)."""
-    from reference.mitsuba_scene import multijitter_count
-
-    return multijitter_count(max(1, spp // 2))
 
 
 def view_halves(mi, hybrid, view, use_half, *, spp: int, seed: int, salt: int = 0,

@@ -30,6 +30,7 @@ import drjit as dr  # imported after reference.variant.activate()
 import mitsuba as mi
 import numpy as np
 
+from reference.arrays import bools, floats, uints
 from reference.dielectric import interface
 from reference.light_tracer import CausticResult
 from reference.mitsuba_scene import Handles
@@ -56,8 +57,7 @@ def to_np(v) -> np.ndarray:
 
 
 def vec3(a: np.ndarray):
-    a = np.asarray(a, np.float32)
-    return mi.Vector3f(mi.Float(a[:, 0]), mi.Float(a[:, 1]), mi.Float(a[:, 2]))
+    return mi.Vector3f(floats(a[:, 0]), floats(a[:, 1]), floats(a[:, 2]))
 
 
 def pixel_rays(sensor, size: tuple[int, int]):
@@ -109,7 +109,7 @@ def estimate_radiance(handles: Handles, integrator: WaterPathIntegrator, rays, i
         while done < per_half and k > 0:
             m = min(chunk, per_half - done)
             # k opaque: one kernel for every call, whatever its number of lanes
-            index = dr.gather(mi.UInt32, mi.UInt32(lanes),
+            index = dr.gather(mi.UInt32, uints(lanes),
                               dr.arange(mi.UInt32, k * m) % dr.opaque(mi.UInt32, k))
             tiled = mi.Ray3f(dr.gather(mi.Point3f, rays.o, index),
                              dr.gather(mi.Vector3f, rays.d, index))
@@ -161,7 +161,7 @@ def pixel_terms(scene: Scene, hybrid: Handles, solids: Handles, parts: list[Part
                                 split_first=False)
     # a mirror ray that meets nothing sees the sky in every sample: one sample per half
     # gives it exactly; only the others are path traced with ``spp`` samples
-    escapes = ~np.asarray(hybrid.scene.ray_test(refl_rays, mi.Bool(water)))
+    escapes = ~np.asarray(hybrid.scene.ray_test(refl_rays, bools(water)))
     refl_l, refl_noise, bad1 = estimate_radiance(hybrid, paths, refl_rays, False,
                                                  water & ~escapes, spp, seed, use_half)
     sky_l = estimate_radiance(hybrid, paths, refl_rays, False, water & escapes, 2, seed + 2,
@@ -237,7 +237,7 @@ def sun_visibility(scene: Scene, solids: Handles, si, solid: np.ndarray, rays_pe
     frame = mi.Frame3f(mi.Vector3f(*[float(c) for c in scene.sun.direction]))
     cos_cut = float(math.cos(scene.sun.angular_radius))
     faces_sun = solid & (to_np(si.n) @ np.asarray(scene.sun.direction) > 0.0)
-    mask = mi.Bool(faces_sun)
+    mask = bools(faces_sun)
     per_half = max(1, rays_per_pixel // 2)
     halves = [np.zeros(n), np.zeros(n)]
     for k in range(2 * per_half):

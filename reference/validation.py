@@ -29,17 +29,17 @@ from scene.model import Scene
 def render_plain(scene: Scene, size, spp: int, seed: int, quality: str = "preview"):
     """Mitsuba's volpath alone with a sphere sun; returns (mean, per-pixel sigma), (h, w, 3)."""
     mi = activate()
-    from reference.mitsuba_scene import build_scene
+    from reference.mitsuba_scene import build_scene, half_samples
 
     q = preset(quality)
     parts = receiver_parts(scene)
     albedos = {p.name: albedo_texture(scene, p, TexelGrid.for_part(
         p, q.albedo_texels_per_metre, q.max_texture_side)) for p in parts if has_pattern(scene, p)}
-    handles = build_scene(scene, parts, "plain", size=size, spp=max(1, spp // 2),
+    handles = build_scene(scene, parts, "plain", size=size, spp=half_samples(spp),
                           max_depth=q.max_depth + q.max_bounces,
                           water_resolution=q.water_resolution,
                           albedo_textures=albedos)
-    halves = [np.array(mi.render(handles.scene, spp=max(1, spp // 2), seed=10_007 + 2 * seed + k),
+    halves = [np.array(mi.render(handles.scene, spp=half_samples(spp), seed=10_007 + 2 * seed + k),
                        np.float64)[..., :3] for k in range(2)]
     return (halves[0] + halves[1]) / 2.0, np.abs(halves[0] - halves[1]) / 2.0
 
@@ -74,7 +74,9 @@ def validate(scene: Scene, out_dir, *, size=(64, 64), plain_spp: int = 4096,
     write_exr(out_dir / "plain.exr", plain.astype(np.float32))
     write_exr(out_dir / "plain_sigma.exr", plain_sigma.astype(np.float32))
     regions = {"all": np.ones(water.shape, bool), "water": water, "other": ~water}
-    report = {"scene": scene.name, "size": list(size), "plain_spp": plain_spp,
+    from reference.mitsuba_scene import half_samples
+
+    report = {"scene": scene.name, "size": list(size), "plain_spp": 2 * half_samples(plain_spp),
               "hybrid_spp": meta["spp"], "photons": meta["photons"],
               "regions": compare(hybrid, hybrid_sigma, plain, plain_sigma, regions)}
     write_json(out_dir / "validation.json", report)

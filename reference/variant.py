@@ -131,7 +131,9 @@ def stable_kernels() -> None:
     when the source array is 64-byte aligned, and arrays made from numpy keep numpy's memory,
     whose alignment changes from run to run: the same render then compiled different code in
     every process (about a second per kernel, seven kernels per reference). Separate gathers
-    are as fast here (same timings with and without packets) and always the same code."""
+    are as fast here (same timings with and without packets) and always the same code; plain
+    loads depend on the alignment too, which ``reference.arrays`` fixes. Dr.Jit's flags are
+    per thread: this holds in the thread that called ``activate``."""
     import drjit as dr
 
     dr.set_flag(dr.JitFlag.PacketOps, False)

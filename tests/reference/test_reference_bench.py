@@ -26,7 +26,7 @@ def test_bench_reference_prints_rate_times_and_noise(capsys):
 
 
 def test_the_mean_radiance_is_summed_in_double_precision(tmp_path):
-    # 512^2 pixels near 0.49 with little noise, where a float32 mean drifts by about 7e-4
+    # 512^2 pixels near 0.49 with little noise, where a float32 mean drifts by nearly 1e-3
     import numpy as np
 
     from experiments.commands_reference import seed_to_seed_line

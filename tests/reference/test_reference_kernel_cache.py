@@ -89,3 +89,36 @@ def test_the_terms_run_one_kernel_for_any_number_of_lanes(small_hybrid):
             runs.append(jit_hashes(dr))
         assert np.all(mean[lanes:] == 0.0) and np.any(mean[:lanes] > 0.0)
     assert runs[0] == runs[1]
+
+
+def test_every_kernel_of_a_render_reads_its_arrays_as_aligned(tmp_path, preview_quality):
+    # a load compiled as unaligned ("align 1") reads an array whose start numpy chose, and
+    # would be compiled the other way in a run where that memory started on 64 bytes
+    import dataclasses
+
+    from reference.variant import activate
+
+    activate()
+    import drjit as dr
+
+    from reference import render_reference
+
+    quality = dataclasses.replace(preview_quality, photons=1 << 20, water_resolution=64)
+    scene = small_pool(waves=True, absorption=(0.3, 0.15, 0.1))
+    with dr.scoped_set_flag(dr.JitFlag.KernelHistory):
+        render_reference(scene, tmp_path, size=(24, 16), quality=quality, seed=3)
+        code = [entry["ir"].getvalue() for entry in dr.kernel_history([dr.KernelType.JIT])]
+    assert len(code) > 50  # the light tracer, direct light, view and terms all ran
+    unaligned = [ir for ir in code if " align 1," in ir]
+    assert not unaligned, f"{len(unaligned)} of {len(code)} kernels read unaligned arrays"
+
+
+def test_an_aligned_copy_starts_on_64_bytes_and_holds_the_values():
+    from reference.arrays import aligned
+
+    values = np.arange(37, dtype=np.float64).reshape(37, 1)[1:]  # a view, offset by 8 bytes
+    for dtype in (np.float32, np.uint32, np.bool_):
+        copy = aligned(values, dtype)
+        assert copy.ctypes.data % 64 == 0 and copy.flags.c_contiguous
+        assert copy.dtype == dtype and copy.shape == values.shape
+        np.testing.assert_array_equal(copy, values.astype(dtype))

@@ -7,6 +7,7 @@ import pytest
 
 from experiments.cli import main
 from reference.memory import ReferenceMemoryError, budget_bytes, check_fits, estimate
+from reference.mitsuba_scene import half_samples
 from reference.quality import preset
 from scene.loading import load_scene
 
@@ -15,7 +16,9 @@ def test_the_estimate_grows_with_what_the_render_holds():
     pool = load_scene("pool")
     small = estimate(pool, (64, 64), preset("preview"))
     big = estimate(pool, (256, 256), preset("standard"))
-    per_half = preset("standard").spp // 2, preset("preview").spp // 2  # lanes per pixel
+    # lanes per pixel: what each half of the view draws, rounding included (64 draws 35)
+    assert half_samples(64) == 35
+    per_half = half_samples(preset("standard").spp), half_samples(preset("preview").spp)
     assert big["view"] == 256 * 256 * per_half[0] * small["view"] // (64 * 64 * per_half[1])
     assert big["water"] == 16 * small["water"]  # 1024^2 quads against 256^2
     assert big["textures"] > small["textures"] > 0

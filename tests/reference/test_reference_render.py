@@ -147,11 +147,11 @@ def test_each_half_asks_the_stratified_sampler_for_a_count_it_takes_whole():
     from reference.variant import activate
 
     mi = activate()
-    from reference.mitsuba_scene import multijitter_count
-    from reference.render import half_samples
+    from reference.mitsuba_scene import half_samples, multijitter_count
 
     for n in range(1, 130):
         sampler = mi.load_dict({"type": "multijitter", "sample_count": n})
         assert multijitter_count(n) == sampler.sample_count(), n
         assert multijitter_count(multijitter_count(n)) == multijitter_count(n)
     assert half_samples(64) == 35 and half_samples(72) == 36 and half_samples(16) == 8
+    assert half_samples(3) == 2 and half_samples(1) == 1  # both halves draw at least spp
