@@ -15,7 +15,7 @@ import math
 
 import numpy as np
 
-from reference.parts import Part, TexelGrid
+from reference.parts import Part, TexelGrid, bilinear_axis
 from scene.model import Scene
 
 
@@ -24,18 +24,10 @@ def resample(source: TexelGrid, image: np.ndarray, target: TexelGrid) -> np.ndar
     ``source.sample_bilinear`` at every centre, computed one axis at a time (the centres form
     a grid, so each column shares its x weights and each row its y weights)."""
     image = np.asarray(image, np.float64).reshape(source.height, source.width, -1)
-    x0, x1, fx = _axis_weights(target.width, source.width)
-    y0, y1, fy = _axis_weights(target.height, source.height)
+    x0, x1, fx = bilinear_axis((np.arange(target.width) + 0.5) / target.width, source.width)
+    y0, y1, fy = bilinear_axis((np.arange(target.height) + 0.5) / target.height, source.height)
     rows = image[:, x0] * (1 - fx)[None, :, None] + image[:, x1] * fx[None, :, None]
     return rows[y0] * (1 - fy)[:, None, None] + rows[y1] * fy[:, None, None]
-
-
-def _axis_weights(targets: int, sources: int):
-    """The two source texels and the weight of the second, for every target texel centre
-    (normalised coordinate (i + 0.5) / targets), as ``TexelGrid.sample_bilinear`` has them."""
-    x = np.clip((np.arange(targets) + 0.5) / targets * sources - 0.5, 0.0, sources - 1.0)
-    x0 = np.floor(x).astype(int)
-    return x0, np.minimum(x0 + 1, sources - 1), x - x0
 
 
 def emission_textures(scene: Scene, parts: list[Part], caustic_grids: dict[str, TexelGrid],

@@ -72,16 +72,21 @@ class TexelGrid:
 
     def sample_bilinear(self, texture: np.ndarray, uv_norm: np.ndarray) -> np.ndarray:
         """Bilinear lookup of a (h, w[, c]) texture at normalised (u, v) (n, 2), clamped."""
-        x = np.clip(uv_norm[:, 0] * self.width - 0.5, 0.0, self.width - 1.0)
-        y = np.clip(uv_norm[:, 1] * self.height - 0.5, 0.0, self.height - 1.0)
-        x0, y0 = np.floor(x).astype(int), np.floor(y).astype(int)
-        x1, y1 = np.minimum(x0 + 1, self.width - 1), np.minimum(y0 + 1, self.height - 1)
-        fx, fy = x - x0, y - y0
+        x0, x1, fx = bilinear_axis(uv_norm[:, 0], self.width)
+        y0, y1, fy = bilinear_axis(uv_norm[:, 1], self.height)
         if texture.ndim == 3:
             fx, fy = fx[:, None], fy[:, None]
         top = texture[y0, x0] * (1 - fx) + texture[y0, x1] * fx
         bottom = texture[y1, x0] * (1 - fx) + texture[y1, x1] * fx
         return top * (1 - fy) + bottom * fy
+
+
+def bilinear_axis(coordinate: np.ndarray, texels: int):
+    """Along one axis of ``texels`` texels: the two texels a bilinear lookup at the normalised
+    ``coordinate`` blends (clamped at the edges), and the weight of the second."""
+    x = np.clip(coordinate * texels - 0.5, 0.0, texels - 1.0)
+    x0 = np.floor(x).astype(int)
+    return x0, np.minimum(x0 + 1, texels - 1), x - x0
 
 
 def split_mesh(mesh: Mesh) -> list[Part]:

@@ -114,10 +114,13 @@ def render_reference(scene: Scene, out_dir, *, size=None, quality="standard", se
     hybrid = build_scene(scene, parts, "hybrid", emission_textures=emit[0], **common)
     del common["water_geometry"]  # built once for both flavours; Mitsuba holds its own copy
     params = mi.traverse(hybrid.scene)
+    # each half's emission as Dr.Jit tensors once, for the many passes that swap them in
+    textures = [{name: tensor(texture) for name, texture in half.items()} for half in emit]
+    del emit
 
     def use_half(k: int) -> None:
-        for name, texture in emit[k].items():
-            params[f"{name}.emitter.radiance.data"] = tensor(texture)
+        for name, texture in textures[k].items():
+            params[f"{name}.emitter.radiance.data"] = texture
         params.update()
 
     view = WaterPathIntegrator(hybrid.water, scene.water, max_depth=q.max_depth, sun=scene.sun)

@@ -18,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
+from reference.mitsuba_scene import half_samples
 from reference.parts import TexelGrid, albedo_texture, has_pattern, receiver_parts
 from reference.quality import preset
 from reference.render import render_reference
@@ -29,17 +30,18 @@ from scene.model import Scene
 def render_plain(scene: Scene, size, spp: int, seed: int, quality: str = "preview"):
     """Mitsuba's volpath alone with a sphere sun; returns (mean, per-pixel sigma), (h, w, 3)."""
     mi = activate()
-    from reference.mitsuba_scene import build_scene, half_samples
+    from reference.mitsuba_scene import build_scene
 
     q = preset(quality)
     parts = receiver_parts(scene)
     albedos = {p.name: albedo_texture(scene, p, TexelGrid.for_part(
         p, q.albedo_texels_per_metre, q.max_texture_side)) for p in parts if has_pattern(scene, p)}
-    handles = build_scene(scene, parts, "plain", size=size, spp=half_samples(spp),
+    per_half = half_samples(spp)
+    handles = build_scene(scene, parts, "plain", size=size, spp=per_half,
                           max_depth=q.max_depth + q.max_bounces,
                           water_resolution=q.water_resolution,
                           albedo_textures=albedos)
-    halves = [np.array(mi.render(handles.scene, spp=half_samples(spp), seed=10_007 + 2 * seed + k),
+    halves = [np.array(mi.render(handles.scene, spp=per_half, seed=10_007 + 2 * seed + k),
                        np.float64)[..., :3] for k in range(2)]
     return (halves[0] + halves[1]) / 2.0, np.abs(halves[0] - halves[1]) / 2.0
 
@@ -74,8 +76,6 @@ def validate(scene: Scene, out_dir, *, size=(64, 64), plain_spp: int = 4096,
     write_exr(out_dir / "plain.exr", plain.astype(np.float32))
     write_exr(out_dir / "plain_sigma.exr", plain_sigma.astype(np.float32))
     regions = {"all": np.ones(water.shape, bool), "water": water, "other": ~water}
-    from reference.mitsuba_scene import half_samples
-
     report = {"scene": scene.name, "size": list(size), "plain_spp": 2 * half_samples(plain_spp),
               "hybrid_spp": meta["spp"], "photons": meta["photons"],
               "regions": compare(hybrid, hybrid_sigma, plain, plain_sigma, regions)}

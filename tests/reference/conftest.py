@@ -1,11 +1,12 @@
-"""Shared fixtures of the reference tests: small scenes and one cached preview render each."""
+"""Shared fixtures of the reference tests: small scenes, one cached preview render each, and
+one small hybrid scene."""
 
 from __future__ import annotations
 
 import dataclasses
 
 import pytest
-from reference_scenes import small_pool
+from reference_scenes import hybrid_scene, small_pool
 
 from scene.loading import load_scene
 
@@ -35,3 +36,19 @@ def wavy_render(tmp_path_factory, preview_quality):
     scene = small_pool(waves=True, absorption=(0.4, 0.2, 0.1))
     meta = render_reference(scene, out, size=(32, 32), quality=preview_quality)
     return scene, out, meta
+
+
+@pytest.fixture(scope="session")
+def wavy_hybrid(preview_quality):
+    """The small wavy absorbing pool's hybrid scene at 16 x 16, and its water pixels."""
+    from reference.variant import activate
+
+    activate()
+    from reference.terms import pixel_rays, shape_index
+
+    scene = small_pool(waves=True, absorption=(0.3, 0.15, 0.1))
+    size = (16, 16)
+    hybrid = hybrid_scene(scene, size, preview_quality)
+    si = hybrid.scene.ray_intersect(pixel_rays(hybrid.scene.sensors()[0], size))
+    water = (shape_index(hybrid, list(hybrid.parts), si) == len(hybrid.parts)).reshape(size)
+    return scene, hybrid, water

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from reference_scenes import hybrid_scene, small_pool
+from reference_scenes import small_pool
 
 pytestmark = pytest.mark.mitsuba
 
@@ -37,13 +37,7 @@ def test_a_gather_is_the_same_kernel_whatever_the_alignment_of_its_array():
     assert len(runs[0]) == 1 and runs[0] == runs[1]
 
 
-@pytest.fixture(scope="module")
-def small_hybrid(preview_quality):
-    scene = small_pool(waves=True, absorption=(0.3, 0.15, 0.1))
-    return scene, hybrid_scene(scene, (16, 16), preview_quality)
-
-
-def test_every_half_and_every_seed_of_the_view_runs_the_same_kernels(small_hybrid):
+def test_every_half_and_every_seed_of_the_view_runs_the_same_kernels(wavy_hybrid):
     from reference.variant import activate
 
     mi = activate()
@@ -52,7 +46,7 @@ def test_every_half_and_every_seed_of_the_view_runs_the_same_kernels(small_hybri
     from reference.render import view_halves
     from reference.water_path import WaterPathIntegrator
 
-    scene, hybrid = small_hybrid
+    scene, hybrid, _ = wavy_hybrid
     view = WaterPathIntegrator(hybrid.water, scene.water, max_depth=4, sun=scene.sun)
     # the first render of a scene also builds what Mitsuba makes on first use (its emitters'
     # sampling tables), which orders that kernel's inputs differently: compiled once more
@@ -68,7 +62,7 @@ def test_every_half_and_every_seed_of_the_view_runs_the_same_kernels(small_hybri
     assert runs[0] == runs[1]
 
 
-def test_the_terms_run_one_kernel_for_any_number_of_lanes(small_hybrid):
+def test_the_terms_run_one_kernel_for_any_number_of_lanes(wavy_hybrid):
     from reference.variant import activate
 
     activate()
@@ -77,7 +71,7 @@ def test_the_terms_run_one_kernel_for_any_number_of_lanes(small_hybrid):
     from reference.terms import estimate_radiance, pixel_rays
     from reference.water_path import WaterPathIntegrator
 
-    scene, hybrid = small_hybrid
+    scene, hybrid, _ = wavy_hybrid
     rays = pixel_rays(hybrid.scene.sensors()[0], (16, 16))
     paths = WaterPathIntegrator(hybrid.water, scene.water, max_depth=4, split_first=False)
     estimate_radiance(hybrid, paths, rays, False, np.ones(256, bool), 2, seed=1)  # first use

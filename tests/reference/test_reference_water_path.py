@@ -8,7 +8,7 @@ import dataclasses
 
 import numpy as np
 import pytest
-from reference_scenes import hybrid_scene, small_pool
+from reference_scenes import small_pool
 
 from scene.loading import load_scene
 from scene.optics import fresnel_dielectric, reflect, refract, sun_disk_mean_cosine
@@ -47,22 +47,6 @@ def test_interface_is_scene_optics_on_both_sides_and_past_the_critical_angle():
     np.testing.assert_allclose(to_np(face.refracted)[crossing], expected[crossing], atol=1e-4)
     np.testing.assert_allclose(np.asarray(face.radiance_scale), 1.0 / eta**2, rtol=1e-6)
     np.testing.assert_array_equal(np.asarray(face.entering), entering)
-
-
-@pytest.fixture(scope="module")
-def wavy_hybrid(preview_quality):
-    """The small wavy absorbing pool's hybrid scene at 16 x 16, and its water pixels."""
-    from reference.variant import activate
-
-    activate()
-    from reference.terms import pixel_rays, shape_index
-
-    scene = small_pool(waves=True, absorption=(0.3, 0.15, 0.1))
-    size = (16, 16)
-    hybrid = hybrid_scene(scene, size, preview_quality)
-    si = hybrid.scene.ray_intersect(pixel_rays(hybrid.scene.sensors()[0], size))
-    water = (shape_index(hybrid, list(hybrid.parts), si) == len(hybrid.parts)).reshape(size)
-    return scene, hybrid, water
 
 
 @pytest.mark.slow
