@@ -152,9 +152,14 @@ class WaterPathIntegrator(mi.SamplingIntegrator):
         # emission met by BSDF sampling (receivers' sunlight, the sky when escaping), weighted
         # against emitter sampling where the previous vertex did that (``no_nee``: it did not)
         ds = mi.DirectionSample3f(scene, si=si, ref=prev_si)
-        em_pdf = scene.pdf_emitter_direction(prev_si, ds, active & ~no_nee)
-        mis = dr.select(no_nee, 1.0, _mis(prev_pdf, em_pdf))
         emitted = ds.emitter.eval(si, active & ~water)
+        # the emitter's density is asked for only where the hit emits: a part's emitter whose
+        # texture is all zero in this photon half (lit in the other half only) has no density,
+        # Mitsuba's texture pdf being texel value / texture sum = 0 / 0 there, and a zero
+        # emission needs no weight
+        em_pdf = scene.pdf_emitter_direction(prev_si, ds,
+                                             active & ~no_nee & (dr.max(emitted) > 0.0))
+        mis = dr.select(no_nee, 1.0, _mis(prev_pdf, em_pdf))
         radiance = radiance + dr.select(active & ~water, weight * mis * emitted, 0.0)
         if self.sun is not None and branch_rule == "reflect":
             # the glint: the mirror branch of the first crossing that escapes inside the sun's
