@@ -122,7 +122,7 @@ def frame_time_summary(frame_ms: list[float]) -> str:
 
 
 KEYS_HELP = ("Keys (--keys applies one per frame, in order; full map: --help-keys): WASD/QE "
-             "move, arrows turn, =/- zoom, tab orbit/fly, space pause, . step, [ ] speed, 1-8 "
-             "cycle each effect's variant, p seed/best, v/b/f/F1-F10 views, g wireframe, c print "
-             "the camera's TOML, t reference of this frame, x close it, h help, u HUD, escape "
-             "quit.")
+             "move, arrows turn, =/- zoom, tab orbit/fly, space pause, . step, [ ] speed, the "
+             "digits cycle each effect's variant, p seed/best, v/b/f/F1-F10 views, g wireframe, "
+             "c print the camera's TOML, t reference of this frame, x close it, h help, u HUD, "
+             "escape quit.")

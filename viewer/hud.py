@@ -4,11 +4,13 @@ reference job's progress, the comparison's scores and the key help, drawn with
 
 ``status_lines(session)`` is the top-left block: the pipeline's frame time in ms (its
 ``total``, the warm frame's wall time on software GL), the water time in seconds with the
-speed factor, the view and camera mode; the variants (the preset's name when they are one);
-the camera's eye and target (m) and vertical field of view (degrees); the reference job's
-progress line. While a comparison is shown, ``score_lines`` lists each effect's primary metric
-at the bottom. ``draw(image, session)`` returns the frame with all of it (only the frame when
-the HUD is off); the key help, when on, replaces them (one line per action).
+speed factor, the view and camera mode; the variants (the preset's name when they are one,
+otherwise ``effect=variant`` for each effect not at ``seed``, the effect by its short name:
+``short_names`` makes them from the effect table ``realtime.variants.EFFECTS``); the camera's
+eye and target (m) and vertical field of view (degrees); the reference job's progress line.
+While a comparison is shown, ``score_lines`` lists each effect's primary metric at the bottom.
+``draw(image, session)`` returns the frame with all of it (only the frame when the HUD is off);
+the key help, when on, replaces them (one line per action).
 
 Example::
 
@@ -19,13 +21,27 @@ from __future__ import annotations
 
 import numpy as np
 
-from realtime.variants import SEED
+from realtime.variants import EFFECTS, SEED
 from viewer.keys import compact_help_lines
 from viewer.text import draw_lines, font_size_for
 
-SHORT_EFFECT = {"geometry": "geo", "reflection": "refl", "refraction": "refr",
-                "fresnel": "fres", "absorption": "abs", "caustics": "caus", "shadows": "shad",
-                "composite": "comp"}
+SHORT_LETTERS = 4  # an effect's name on the HUD: its first letters, more where two share them
+
+
+def short_names(effects) -> dict[str, str]:
+    """Effect -> its HUD name: the shortest start of at least ``SHORT_LETTERS`` letters that no
+    other effect's name starts with (``refl``, ``refr``), the whole name when it is shorter."""
+    names = {}
+    for effect in effects:
+        others = [other for other in effects if other != effect]
+        length = min(SHORT_LETTERS, len(effect))
+        while length < len(effect) and any(o.startswith(effect[:length]) for o in others):
+            length += 1
+        names[effect] = effect[:length]
+    return names
+
+
+SHORT_EFFECT = short_names(EFFECTS)
 
 
 def vector(values) -> str:

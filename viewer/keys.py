@@ -3,14 +3,22 @@
 
 Each row is (key name, action, argument, what it does). Key names are what ``--keys`` takes
 (comma-separated, so no key is named ``,``): letters, digits, ``space``, ``tab``, ``escape``,
-``left``/``right``/``up``/``down``, ``f1``...``f10``, and ``.``, ``[``, ``]``, ``-``, ``=``.
+``left``/``right``/``up``/``down``, ``f1``...``f10``, and ``.``, ``[``, ``]``, ``-``, ``=``;
+a key held with a modifier is named ``shift+1``, ``ctrl+1``.
 ``viewer.session.ViewerSession.press`` carries out ``action(argument)``. The mouse is not in
 the table: dragging turns the camera (orbit around the target, or look around in fly mode) and
 the wheel zooms.
 
+The variant keys come from the effect table, ``realtime.variants.EFFECTS``, in its order, so a
+new effect gets its key without an edit here: the digits ``1``...``9`` then ``0`` cycle the
+variants of the first ten effects, ``shift+1``...``shift+0`` those of the next ten and
+``ctrl+1``...``ctrl+0`` the ten after (``variant_keys``). An effect added at the end of the
+table leaves the other effects' keys as they were.
+
 Example::
 
     check_keys(["f", "1", "space"])      # raises KeyNameError on an unknown name
+    EFFECT_KEYS["fresnel"]               # "4", the key that cycles its variants
     print(help_text())
 """
 
@@ -26,6 +34,8 @@ ORBIT_STEP_DEG = 10.0  # one arrow key press
 ZOOM_STEP = 1.25  # one - or = press scales the orbit distance by this
 MOVE_STEP_SECONDS = 0.25  # one WASD press moves this long at the camera's speed
 STEP_SECONDS = 1.0 / 30.0  # one "." press advances the water by this (s)
+EFFECT_DIGITS = "1234567890"  # the keyboard's row of digits, left to right
+EFFECT_MODIFIERS = ("", "shift+", "ctrl+")  # each a row of ten more effects
 
 
 class KeyNameError(UserError):
@@ -38,6 +48,23 @@ class Key:
     action: str
     argument: object
     help: str
+
+
+def effect_key_name(index: int) -> str:
+    """The key of the effect at ``index`` (from 0) of the effect table: ``1``...``9``, ``0``,
+    then the same digits with ``shift+``, then with ``ctrl+``."""
+    row, digit = divmod(index, len(EFFECT_DIGITS))
+    if row >= len(EFFECT_MODIFIERS):
+        raise ValueError(f"no variant key for effect {index + 1}: the key map has keys for "
+                         f"{len(EFFECT_DIGITS) * len(EFFECT_MODIFIERS)} effects (add a modifier "
+                         "to EFFECT_MODIFIERS)")
+    return EFFECT_MODIFIERS[row] + EFFECT_DIGITS[digit]
+
+
+def variant_keys(effects) -> tuple[Key, ...]:
+    """One ``cycle_variant`` key per effect, in the effects' order."""
+    return tuple(Key(effect_key_name(i), "cycle_variant", effect, f"next {effect} variant")
+                 for i, effect in enumerate(effects))
 
 
 KEYS: tuple[Key, ...] = (
@@ -60,8 +87,7 @@ KEYS: tuple[Key, ...] = (
     Key(".", "step", STEP_SECONDS, "pause and step the water by 1/30 s"),
     Key("[", "speed", 0.5, "animation half as fast"),
     Key("]", "speed", 2.0, "animation twice as fast"),
-    *(Key(str(i + 1), "cycle_variant", effect, f"next {effect} variant")
-      for i, effect in enumerate(EFFECTS)),
+    *variant_keys(EFFECTS),
     Key("p", "toggle_preset", None, "switch the seed / best presets"),
     Key("f", "show_view", "final", "show the final image"),
     Key("v", "next_view", 1, "next view (effect buffer, map)"),
@@ -80,6 +106,14 @@ GROUP_HELP = {"move": "camera forward, back, left, right, up, down",
               "orbit": "turn the camera left, right, up, down", "zoom": "zoom in, out",
               "speed": "animation half, twice as fast", "next_view": "next, previous view"}
 MOVE_KEYS = frozenset(key.name for key in KEYS if key.action == "move")
+EFFECT_KEYS: dict[str, str] = {key.argument: key.name for key in KEYS
+                               if key.action == "cycle_variant"}
+
+
+def split_modifier(name: str) -> tuple[str, str]:
+    """``"shift+1"`` -> ``("shift+", "1")``; ``"f"`` -> ``("", "f")``."""
+    modifier = next((m for m in EFFECT_MODIFIERS if m and name.startswith(m)), "")
+    return modifier, name[len(modifier):]
 
 
 def check_keys(names) -> list[str]:
@@ -111,6 +145,17 @@ def help_text() -> str:
     return "\n".join(help_lines())
 
 
+def key_spans(keys) -> str:
+    """``1-0, shift+1-shift+3``: the keys' names as runs that share a modifier."""
+    runs: list[list[str]] = []
+    for key in keys:
+        if runs and split_modifier(runs[-1][0])[0] == split_modifier(key.name)[0]:
+            runs[-1].append(key.name)
+        else:
+            runs.append([key.name])
+    return ", ".join(run[0] if len(run) == 1 else f"{run[0]}-{run[-1]}" for run in runs)
+
+
 def compact_help_lines() -> list[str]:
     """The key map in few lines for the screen: keys of one action on one line."""
     groups: list[tuple[str, list[Key]]] = []
@@ -125,7 +170,7 @@ def compact_help_lines() -> list[str]:
         if len(keys) == 1:
             lines.append(f"{names}: {keys[0].help}")
         elif action == "cycle_variant":
-            lines.append(f"{keys[0].name}-{keys[-1].name}: next variant of "
+            lines.append(f"{key_spans(keys)}: next variant of "
                          + " ".join(str(k.argument) for k in keys))
         elif action == "show_view":
             lines.append(f"{keys[0].name}-{keys[-1].name}: show "

@@ -5,7 +5,9 @@ frames of a ``viewer.session.ViewerSession`` and feeding it keys, mouse drags an
 ``Xvfb``), builds the session on the window's GL context with ``make_session(ctx)``, and loops:
 held movement keys move the camera for the frame's wall time, the water clock advances by it,
 the session draws, and its frame (display RGB, HUD included) is uploaded to a texture and drawn
-fitted into the window. ``frames`` (None: until closed or ``escape``) closes it after that many.
+fitted into the window. A key pressed with ctrl or shift held is the key map's ``ctrl+`` or
+``shift+`` key where it has one (the variant keys beyond ten effects), else the key alone.
+``frames`` (None: until closed or ``escape``) closes it after that many.
 No display, or a window that cannot be opened, is one ``ViewerWindowError`` line.
 
 Example::
@@ -21,7 +23,7 @@ import time
 import numpy as np
 
 from scene.errors import UserError
-from viewer.keys import BY_NAME, MOVE_KEYS, ZOOM_STEP
+from viewer.keys import BY_NAME, MOVE_KEYS, ZOOM_STEP, split_modifier
 
 KEY_ATTRIBUTES = {str(i): f"NUMBER_{i}" for i in range(10)} | {
     ".": "PERIOD", "[": "LEFT_BRACKET", "]": "RIGHT_BRACKET", "-": "MINUS", "=": "EQUAL"}
@@ -46,14 +48,23 @@ class ViewerWindowError(UserError):
     """No X display, or the window could not be opened."""
 
 
-def key_codes(keys) -> dict[int, str]:
-    """moderngl-window key code -> key-map name, for every key of ``viewer.keys.KEYS``."""
+def key_codes(keys, names=None) -> dict[tuple[object, str], str]:
+    """(moderngl-window key code, modifier: ``""``, ``"shift+"``, ``"ctrl+"``) -> key-map
+    name, for every key of ``viewer.keys.KEYS`` (or of ``names``)."""
     codes = {}
-    for name in BY_NAME:
-        attribute = KEY_ATTRIBUTES.get(name, name.upper())
+    for name in BY_NAME if names is None else names:
+        modifier, base = split_modifier(name)
+        attribute = KEY_ATTRIBUTES.get(base, base.upper())
         if hasattr(keys, attribute):
-            codes[getattr(keys, attribute)] = name
+            codes[(getattr(keys, attribute), modifier)] = name
     return codes
+
+
+def pressed_name(codes, key, modifiers) -> str | None:
+    """The key-map name of a key event: the key with its modifier where the map has that
+    (``ctrl+`` before ``shift+``), else the key alone (``shift`` + ``=`` is ``=``)."""
+    modifier = "ctrl+" if modifiers.ctrl else "shift+" if modifiers.shift else ""
+    return codes.get((key, modifier), codes.get((key, "")))
 
 
 def open_window(size: tuple[int, int]):
@@ -123,7 +134,7 @@ def run_window(make_session, size: tuple[int, int], frames: int | None = None) -
         held: set[str] = set()
 
         def on_key(key, action, modifiers):
-            name = codes.get(key)
+            name = pressed_name(codes, key, modifiers)
             if name is None:
                 return
             if action == window.keys.ACTION_PRESS:
