@@ -7,6 +7,8 @@ floor. Every non-seed cell carries, in parentheses, its fall in error against th
 (positive: closer to the reference; for SSIM, the rise). ``*`` marks a score within the
 reference's noise floor. The Markdown names, per scene, the term whose oracle lowers FLIP the
 most: the largest error source. The figure is a bar chart of composite FLIP per configuration.
+A scene whose budget a failed render left out (``experiments.failures``) is listed as
+``failed`` in both tables and named under the figure.
 
 Example::
 
@@ -21,6 +23,7 @@ from pathlib import Path
 import pandas as pd
 
 from experiments.budget import ALL, NONE, ORACLE, SEED, UPGRADE, read_budget
+from experiments.failures import FAILED_MARK
 from experiments.figures import save_figure
 from experiments.tables import UNRESOLVED_MARK, format_score
 from scene.images import write_text
@@ -37,17 +40,27 @@ NOTE = ("In parentheses: the fall in error against seed (upgrades) or oracle:non
         "and what error remains is the composite formula's own.")
 
 
-def budget_figures(out_dir, figures_dir) -> list[Path]:
-    """Write the budget's table and figure when ``out_dir`` has a budget; the paths."""
+FAILED_NOTE = (f"{FAILED_MARK}: the budget of this scene was not computed, a render it needs "
+               "failed (failures.csv names it; the next study run tries it again).")
+
+
+def budget_figures(out_dir, figures_dir, failed_scenes=()) -> list[Path]:
+    """Write the budget's table and figure when ``out_dir`` has a budget; the paths.
+    ``failed_scenes``: scenes whose budget a failed render left out."""
     table = read_budget(out_dir)
-    if table is None or table.empty:
+    failed = sorted(set(failed_scenes) - (set(table.scene) if table is not None else set()))
+    if (table is None or table.empty) and not failed:
         return []
+    if table is None:
+        table = pd.DataFrame(columns=["scene", "kind", "configuration", "metric"])
     figures_dir = Path(figures_dir)
     written = []
-    for name, text in (("budget.md", to_markdown(table)), ("budget.tex", to_latex(table))):
+    for name, text in (("budget.md", to_markdown(table, failed)),
+                       ("budget.tex", to_latex(table, failed))):
         write_text(figures_dir / name, text)
         written.append(figures_dir / name)
-    written += save_figure(bar_figure(table), figures_dir / "budget")
+    if not table.empty:
+        written += save_figure(bar_figure(table, failed=failed), figures_dir / "budget")
     return written
 
 
@@ -118,9 +131,12 @@ def largest_source(table: pd.DataFrame, scene: str, metric: str = PRIMARY) -> st
     return text + "."
 
 
-def to_markdown(table: pd.DataFrame) -> str:
+def to_markdown(table: pd.DataFrame, failed=()) -> str:
     lines = ["# Error budget of the composite", ""]
-    for scene in sorted(set(table.scene)):
+    for scene in sorted(set(table.scene) | set(failed)):
+        if scene in failed:
+            lines += [f"## {scene}", "", f"{FAILED_MARK} (see the note below).", ""]
+            continue
         lines += [f"## {scene}", "", largest_source(table, scene), "",
                   "| configuration | " + " | ".join(label for _, label in COLUMNS)
                   + " | ms | x seed |", "|---" * (len(COLUMNS) + 3) + "|"]
@@ -128,7 +144,7 @@ def to_markdown(table: pd.DataFrame) -> str:
             cells = [row["configuration"]] + [row[m] for m, _ in COLUMNS]
             lines.append("| " + " | ".join(cells + [row["ms"], row["ratio"]]) + " |")
         lines.append("")
-    return "\n".join(lines) + "\n" + NOTE + "\n"
+    return "\n".join(lines) + "\n" + NOTE + (f" {FAILED_NOTE}" if failed else "") + "\n"
 
 
 def _tex(text: str) -> str:
@@ -136,15 +152,19 @@ def _tex(text: str) -> str:
     return text.replace("oracle:", "oracle: ")
 
 
-def to_latex(table: pd.DataFrame) -> str:
+def to_latex(table: pd.DataFrame, failed=()) -> str:
     header = " & ".join(["configuration"] + [label for _, label in COLUMNS]
                         + ["ms", r"$\times$ seed"])
-    lines = [f"% {NOTE}", "% Needs \\usepackage{booktabs}.",
+    note = NOTE + (f" {FAILED_NOTE}" if failed else "")
+    lines = [f"% {note}", "% Needs \\usepackage{booktabs}.",
              r"\begin{tabular}{l" + "r" * (len(COLUMNS) + 2) + "}", r"\toprule",
              header + r" \\"]
-    for scene in sorted(set(table.scene)):
+    for scene in sorted(set(table.scene) | set(failed)):
         title = rf"\multicolumn{{{len(COLUMNS) + 3}}}{{l}}{{\textit{{{_tex(scene)}}}}} \\"
         lines += [r"\midrule", title]
+        if scene in failed:
+            lines.append(rf"\multicolumn{{{len(COLUMNS) + 3}}}{{l}}{{{FAILED_MARK}}} \\")
+            continue
         kind = None
         for row in scene_rows(table, scene):
             if kind is not None and row["kind"] != kind:
@@ -157,7 +177,7 @@ def to_latex(table: pd.DataFrame) -> str:
     return "\n".join(lines)
 
 
-def bar_figure(table: pd.DataFrame, metric: str = PRIMARY):
+def bar_figure(table: pd.DataFrame, metric: str = PRIMARY, failed=()):
     import matplotlib.pyplot as plt
 
     scenes = sorted(set(table.scene))
@@ -181,5 +201,8 @@ def bar_figure(table: pd.DataFrame, metric: str = PRIMARY):
         ax.invert_yaxis()
         ax.set_title(f"{scene}: composite {metric.upper()} (lower is better)")
         ax.set_xlabel(metric.upper())
+    if failed:
+        figure.suptitle(f"not shown, a render failed: {', '.join(failed)} (failures.csv)",
+                        fontsize=6, color="tab:red")
     figure.tight_layout()
     return figure

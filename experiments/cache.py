@@ -151,7 +151,18 @@ def read_meta(cache_dir, spec: dict) -> dict:
 
 
 class RenderFailed(UserError):
-    """A renderer refused a render (bad scene, no GL context, NaN ...): one picklable line."""
+    """A renderer refused a render (bad scene, no GL context, NaN ...): one picklable line;
+    ``reason`` is the renderer's own message, without the render's name."""
+
+    def __init__(self, message: str, reason: str | None = None):
+        super().__init__(message, message if reason is None else reason)
+
+    def __str__(self) -> str:
+        return self.args[0]
+
+    @property
+    def reason(self) -> str:
+        return self.args[1]
 
 
 def execute_render(spec: dict, cache_dir: str, threads: int | None = None) -> dict:
@@ -165,7 +176,7 @@ def execute_render(spec: dict, cache_dir: str, threads: int | None = None) -> di
         return _execute_render(spec, cache_dir, threads)
     except UserError as error:
         raise RenderFailed(f"{spec['renderer']} render {spec.get('label', spec['key'])}: "
-                           f"{error}") from None
+                           f"{error}", str(error)) from None
 
 
 def _execute_render(spec: dict, cache_dir: str, threads: int | None) -> dict:

@@ -6,12 +6,15 @@
   wall times of the renders already cached (``experiments.estimate``); ``--dry-run`` prints
   that and stops, writing nothing. Its last lines name every (scene, effect, variant, metric)
   whose score is worse than the seed's beyond the noise floor (``experiments.flags``), one
-  line each.
+  line each, then every render that failed with the command that makes it again
+  (``experiments.failures``); with a failure it exits 1 once everything else is done.
 - ``study figures DIR``: figures and tables from DIR's results and cached renders; when the
   results, the budget, ``study.json`` and the code of ``experiments`` are what the figures
   already there were made from (``figures/.made-from.json``), it says so and makes nothing.
-- ``study check DIR``: compare DIR's baseline scores with ``experiments/thresholds.toml``.
-- ``study bless DIR``: rewrite the thresholds file from DIR's results (the only way it changes).
+- ``study check DIR``: compare DIR's baseline scores with ``experiments/thresholds.toml``; a
+  bound whose score a failed render left out is named as not checked, and fails the check.
+- ``study bless DIR``: rewrite the thresholds file from DIR's results (the only way it changes);
+  refused while DIR has failed renders, whose bounds it would drop.
 """
 
 from __future__ import annotations
@@ -21,6 +24,7 @@ from pathlib import Path
 import typer
 
 from experiments.executors import EXECUTORS, ExecutorError
+from scene.errors import UserError
 from scene.images import write_json
 
 FIGURES_STAMP = ".made-from.json"  # what the figures in OUT/figures were made from
@@ -92,6 +96,7 @@ def register(render: typer.Typer, bench: typer.Typer, validate: typer.Typer,
             return _dry_run(spec, out, cache, variants)
         def announce(plan, needed, cache_dir) -> None:
             typer.echo(_missing_line(spec, plan, needed, cache_dir))
+            _echo_retries(out, needed)
             if getattr(spec, "tune", ()):
                 typer.echo(_tuning_line(spec))
 
@@ -110,6 +115,30 @@ def register(render: typer.Typer, bench: typer.Typer, validate: typer.Typer,
 
         for line in flag_lines(summary.table):  # improved variants worse than the seed
             typer.echo(line)
+        if summary.failures:
+            _report_failures(out, summary)
+            raise typer.Exit(1)
+
+    def _report_failures(out: Path, summary) -> None:
+        from experiments.failures import CSV, FOLDER, summary_lines
+
+        count = len(summary.failures)
+        them = "them" if count != 1 else "it"
+        typer.echo(f"{count} render{'s' if count != 1 else ''} failed; {summary.skipped} "
+                   f"comparisons and error budgets that need {them} were left out (the next "
+                   f"`waterbench study run` tries {them} again):")
+        for line in summary_lines(summary.failures):
+            typer.echo(line)
+        typer.echo(f"failures: {out / CSV} and {out / FOLDER}/")
+
+    def _echo_retries(out: Path, needed) -> None:
+        """Say how many of the missing renders failed before (they are tried again)."""
+        from experiments.failures import CSV, read_records
+
+        again = set(read_records(out)) & set(needed)
+        if again:
+            typer.echo(f"{len(again)} of them failed in an earlier run and are tried again "
+                       f"({out / CSV})")
 
     def _missing_line(spec, plan, needed, cache_dir) -> str:
         from experiments.estimate import describe, estimate_renders
@@ -125,6 +154,7 @@ def register(render: typer.Typer, bench: typer.Typer, validate: typer.Typer,
         cache_dir = Path(cache) if cache is not None else Path(out) / "renders"
         todo, budget_todo, needed = renders_needed(plan, out, cache_dir)
         typer.echo(_missing_line(spec, plan, needed, cache_dir))
+        _echo_retries(out, needed)
         typer.echo(f"{len(todo)} of {len(plan.evaluations)} comparisons and "
                    f"{len(budget_todo)} of {len(plan.budgets)} error budgets to compute "
                    "(dry run: nothing rendered or written)")
@@ -172,11 +202,26 @@ def register(render: typer.Typer, bench: typer.Typer, validate: typer.Typer,
         failures = th.check(table, bounds)
         for failure in failures:
             typer.echo(f"FAIL {failure}")
+        unchecked = _unchecked_bounds(out, bounds)
+        for scene, effect, metric in unchecked:
+            typer.echo(f"NOT CHECKED {scene} {effect} {metric}: a render it needs failed "
+                       f"(see {out / 'failures.csv'})")
         typer.echo(f"{th.checked_count(table, bounds) - len(failures)} of "
                    f"{th.checked_count(table, bounds)} bounds hold "
                    f"(thresholds version {bounds.version})")
-        if failures:
+        if failures or unchecked:
             raise typer.Exit(1)
+
+    def _unchecked_bounds(out: Path, bounds) -> list[tuple[str, str, str]]:
+        """The bounds whose baseline score a failed render left out of ``out``."""
+        from experiments import failures as failed
+
+        if not (out / "study.json").is_file():
+            return []
+        cells = failed.missing_cells(failed.study_failures(out))
+        cells = cells[(cells.parameter == "") & (cells.variant == "seed")]
+        return sorted({key for key in zip(cells.scene, cells.effect, cells.metric)
+                       if key in bounds.bounds})
 
     @study.command("bless")
     def bless(
@@ -187,10 +232,17 @@ def register(render: typer.Typer, bench: typer.Typer, validate: typer.Typer,
     ) -> None:
         """Rewrite the thresholds file from measured results (scene x effect x metric)."""
         from experiments import thresholds as th
+        from experiments.failures import CSV, study_failures
         from experiments.results import read_results
         from scene.images import read_json
 
         table = read_results(out)
+        failed = study_failures(out)
+        if failed:
+            count = f"{len(failed)} render{'s' if len(failed) != 1 else ''}"
+            raise UserError(f"{out}: {count} failed ({out / CSV}); blessing now would drop "
+                            "their bounds: run `waterbench study run` until they render, "
+                            "then bless")
         study_name = read_json(out / "study.json")["name"]
         path = thresholds or th.THRESHOLDS_PATH
         version = th.bless(table, study_name, path, margin)

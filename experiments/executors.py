@@ -2,7 +2,9 @@
 
 Each backend runs ``experiments.cache.execute_render(spec, cache_dir, threads)`` for a list of
 render specs and reports each start and each result through callbacks, keeping at most as
-many renders in flight as there are workers (so "running" is exact). Every worker process
+many renders in flight as there are workers (so "running" is exact). A render that raises is
+reported through ``on_failed`` and the others go on; without ``on_failed`` its error is raised.
+Only a pool that broke (a worker process killed) stops the whole list. Every worker process
 creates its own GL context and Mitsuba variant on its first render (the renderers cache them
 per process). Worker processes are started with ``spawn``: nothing of this process's GL or
 Dr.Jit state is inherited.
@@ -46,8 +48,10 @@ def threads_per_worker(workers: int) -> int | None:
 
 def run_renders(kind: str, specs: list[dict], cache_dir, *, workers: int | None = None,
                 scheduler: str | None = None, on_start: Callable[[str], None],
-                on_done: Callable[[str, dict], None]) -> None:
-    """Render every spec; ``workers = 0`` with ``kind = "local"`` renders in this process."""
+                on_done: Callable[[str, dict], None],
+                on_failed: Callable[[str, Exception], None] | None = None) -> None:
+    """Render every spec; ``workers = 0`` with ``kind = "local"`` renders in this process.
+    ``on_failed(key, error)`` hears of each render that raised (the rest still render)."""
     workers = default_workers() if workers is None else workers
     if workers < 0:
         raise ExecutorError(f"--workers must be >= 0, got {workers}")
@@ -57,20 +61,27 @@ def run_renders(kind: str, specs: list[dict], cache_dir, *, workers: int | None 
         return
     cache_dir = str(cache_dir)
     if kind == "dask":
-        _run_dask(specs, cache_dir, max(1, workers), scheduler, on_start, on_done)
+        _run_dask(specs, cache_dir, max(1, workers), scheduler, on_start, on_done, on_failed)
     elif workers == 0:
         for spec in specs:
             on_start(spec["key"])
-            on_done(spec["key"], execute_render(spec, cache_dir))
+            try:
+                meta = execute_render(spec, cache_dir)
+            except Exception as error:
+                if on_failed is None:
+                    raise
+                on_failed(spec["key"], error)
+                continue
+            on_done(spec["key"], meta)
     else:
         context = multiprocessing.get_context("spawn")
         with cf.ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
             threads = threads_per_worker(workers)
             _bounded(specs, workers, lambda s: pool.submit(execute_render, s, cache_dir, threads),
-                     cf.wait, on_start, on_done)
+                     cf.wait, on_start, on_done, on_failed)
 
 
-def _bounded(specs, limit, submit, wait_first, on_start, on_done) -> None:
+def _bounded(specs, limit, submit, wait_first, on_start, on_done, on_failed) -> None:
     queue = list(specs)
     running = {}
     def top_up():
@@ -86,13 +97,22 @@ def _bounded(specs, limit, submit, wait_first, on_start, on_done) -> None:
             finished = [(running.pop(future), future) for future in done]
             top_up()  # keep the workers busy while this process compares what is done
             for key, future in finished:
-                on_done(key, future.result())
+                try:
+                    meta = future.result()
+                except (cf.BrokenExecutor, cf.CancelledError):
+                    raise  # the pool itself is gone: no single render to blame
+                except Exception as error:
+                    if on_failed is None:
+                        raise
+                    on_failed(key, error)
+                    continue
+                on_done(key, meta)
     finally:
         for future in running:
             future.cancel()
 
 
-def _run_dask(specs, cache_dir, workers, scheduler, on_start, on_done) -> None:
+def _run_dask(specs, cache_dir, workers, scheduler, on_start, on_done, on_failed) -> None:
     from dask.distributed import Client, LocalCluster, wait
 
     cluster = None
@@ -113,7 +133,7 @@ def _run_dask(specs, cache_dir, workers, scheduler, on_start, on_done) -> None:
             _bounded(specs, slots,
                      lambda s: client.submit(execute_render, s, cache_dir, threads, pure=False),
                      lambda futures, return_when: wait(futures, return_when=return_when),
-                     on_start, on_done)
+                     on_start, on_done, on_failed)
     finally:
         if cluster is not None:
             cluster.close()

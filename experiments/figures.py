@@ -14,6 +14,10 @@ Written to ``OUT/figures/``, each as PDF (TrueType fonts embedded, ``pdf.fonttyp
 - ``paper.md`` and ``paper.tex``: the paper table, one row per scene and configuration, one
   column per effect's primary metric with its noise floor (``experiments.paper_table``).
 
+Cells and points that a failed render left out (``study.json``'s ``failures``,
+``experiments.failures``) read ``failed`` in every table and are named in a note on the
+figures, which show everything else.
+
 Example::
 
     >>> paths = make_figures("results/smoke")
@@ -27,6 +31,7 @@ import numpy as np
 import pandas as pd
 
 from experiments.effects import EFFECTS, load_buffers
+from experiments.failures import missing_budgets, missing_cells, study_failures
 from experiments.paper_table import paper_cells, to_paper_latex, to_paper_markdown
 from experiments.plan import PRESET_LABEL
 from experiments.results import read_results
@@ -57,25 +62,27 @@ def make_figures(out_dir) -> list[Path]:
 def _make_figures(out_dir: Path) -> list[Path]:
     table = read_results(out_dir)
     cache_dir = _cache_dir(out_dir)
+    failures = study_failures(out_dir)
+    missing = missing_cells(failures)
     figures_dir = out_dir / "figures"
     figures_dir.mkdir(parents=True, exist_ok=True)
     written = []
-    summary = summary_table(table, read_tuning_summary(out_dir))  # seed_tuned: fitted where
-    cells = paper_cells(table)
+    summary = summary_table(table, read_tuning_summary(out_dir), missing)  # seed_tuned notes
+    cells = paper_cells(table, missing)
     for name, text in (("summary.md", to_markdown(summary)), ("summary.tex", to_latex(summary)),
                        ("paper.md", to_paper_markdown(cells)),
                        ("paper.tex", to_paper_latex(cells))):
         write_text(figures_dir / name, text)
         written.append(figures_dir / name)
     for effect in [e for e in EFFECTS if e in set(table.effect)]:
-        figure = crops_figure(table, effect, cache_dir)
+        figure = crops_figure(table, effect, cache_dir, missing)
         if figure is not None:
             written += save_figure(figure, figures_dir / f"crops_{effect}")
-    for parameter in sorted(p for p in set(table.parameter) if p):
-        written += save_figure(sweep_figure(table, parameter),
+    for parameter in sorted(p for p in set(table.parameter) | set(missing.parameter) if p):
+        written += save_figure(sweep_figure(table, parameter, missing),
                                figures_dir / f"sweep_{_slug(parameter)}")
     from experiments.budget_figures import budget_figures
-    written += budget_figures(out_dir, figures_dir)
+    written += budget_figures(out_dir, figures_dir, missing_budgets(failures))
     return written
 
 
@@ -146,9 +153,11 @@ def _normal_display(normal) -> np.ndarray:
     return np.clip(0.5 * (np.asarray(normal, np.float64) + 1.0), 0.0, 1.0)
 
 
-def crops_figure(table: pd.DataFrame, effect_name: str, cache_dir: Path):
+def crops_figure(table: pd.DataFrame, effect_name: str, cache_dir: Path,
+                 missing: pd.DataFrame | None = None):
     """Per scene: seed | reference | error map, and a fourth column with the best preset's
-    image where the study measured it (``presets = ["best"]``)."""
+    image where the study measured it (``presets = ["best"]``); the scenes and best-preset
+    images that a failed render left out (``missing``) are named in a note."""
     import matplotlib.pyplot as plt
 
     rows = _baseline_rows(table, effect_name, "seed", cache_dir)
@@ -191,8 +200,24 @@ def crops_figure(table: pd.DataFrame, effect_name: str, cache_dir: Path):
         for ax in axes[i]:
             ax.set_xticks([])
             ax.set_yticks([])
+    note = _failed_note(missing, effect_name)
+    if note:
+        figure.suptitle(note, fontsize=6, color="tab:red")
     figure.tight_layout()
     return figure
+
+
+def _failed_note(missing: pd.DataFrame | None, effect_name: str) -> str:
+    """Which baseline images of ``effect_name`` a failed render left out, in words."""
+    if missing is None or missing.empty:
+        return ""
+    gone = missing[(missing.effect == effect_name) & (missing.parameter == "")
+                   & missing.variant.isin(["seed", BEST_VARIANT])]
+    if gone.empty:
+        return ""
+    names = [f"{scene} {'seed' if variant == 'seed' else 'best preset'}"
+             for scene, variant in dict.fromkeys(zip(gone.scene, gone.variant))]
+    return f"not shown, a render failed: {', '.join(names)} (failures.csv)"
 
 
 def _baseline_rows(table: pd.DataFrame, effect_name: str, variant: str, cache_dir: Path):

@@ -9,8 +9,9 @@ metric the study computed where it skipped that one). Each cell holds the score 
 own settings, marked ``*`` where it is within the noise floor and ``\u2020`` where a variant is
 worse than the seed beyond it (``experiments.flags``), and the noise floor (the same metric
 between the two reference seeds) in parentheses: after the score in Markdown, on a second line
-in LaTeX. ``-`` marks a configuration the study did not measure for that effect. The caption
-names each column's metric and its direction (lower or higher is better).
+in LaTeX. ``-`` marks a configuration the study did not measure for that effect and ``failed``
+one whose render failed (``experiments.failures``). The caption names each column's metric and
+its direction (lower or higher is better).
 
 Example::
 
@@ -23,6 +24,7 @@ from __future__ import annotations
 import pandas as pd
 
 from experiments.effects import EFFECTS
+from experiments.failures import FAILED_MARK, FAILED_NOTE
 from experiments.metrics import METRICS
 from experiments.plan import PRESET_LABEL
 from experiments.tables import (
@@ -32,7 +34,7 @@ from experiments.tables import (
     format_score,
     latex_cell,
     metric_label,
-    worse_flags,
+    with_missing,
 )
 
 SEED_LABEL = "seed (all effects)"
@@ -59,13 +61,15 @@ def configuration_label(variant: str, effects_of) -> str:
     return f"{variant} ({effects_of[variant]})"
 
 
-def paper_cells(results: pd.DataFrame) -> pd.DataFrame:
+def paper_cells(results: pd.DataFrame, missing: pd.DataFrame | None = None) -> pd.DataFrame:
     """The baseline rows of each column's metric, with the configuration they belong to:
-    columns scene, configuration, effect, metric, score, noise_floor, resolved, worse."""
+    columns scene, configuration, effect, metric, score, noise_floor, resolved, worse,
+    failed (``missing``: the cells a failed render left out, ``with_missing``)."""
+    results = with_missing(results, missing)
     metrics = column_metrics(results)
     rows = results[(results.parameter == "")
                    & (results.metric == results.effect.map(metrics))].copy()
-    rows["worse"] = worse_flags(rows).to_numpy()
+    rows["worse"] = rows.worse_than_seed.astype(bool).to_numpy()
     effects_of = rows[rows.variant != "seed"].groupby("variant").effect.agg(
         lambda e: ", ".join(x for x in EFFECTS if x in set(e)))
     rows["configuration"] = [configuration_label(v, effects_of) for v in rows.variant]
@@ -75,7 +79,7 @@ def paper_cells(results: pd.DataFrame) -> pd.DataFrame:
     rows["_effect"] = rows.variant.map(first_effect).fillna(-1)
     rows = rows.sort_values(["scene", "_is_variant", "_effect", "variant"], kind="stable")
     return rows[["scene", "configuration", "effect", "metric", "score", "noise_floor",
-                 "resolved", "worse"]].reset_index(drop=True)
+                 "resolved", "worse", "failed"]].reset_index(drop=True)
 
 
 def _grid(cells: pd.DataFrame, cell) -> tuple[list[str], list[list[str]]]:
@@ -110,11 +114,22 @@ def caption(cells: pd.DataFrame, latex: bool = False) -> str:
             f"variant, which changes only its own effect. Each cell: the score and, in "
             f"parentheses, the noise floor (the same metric between two reference seeds). "
             f"{star}: within the noise floor; {dagger}: worse than the seed by more than the "
-            f"noise floor; {NOT_MEASURED}: not measured.")
+            f"noise floor; {NOT_MEASURED}: not measured."
+            + (f" {FAILED_NOTE}" if _any_failed(cells) else ""))
+
+
+def _any_failed(cells: pd.DataFrame) -> bool:
+    return "failed" in cells and bool(cells.failed.any())
+
+
+def _failed(r) -> bool:
+    return bool(getattr(r, "failed", False))
 
 
 def to_paper_markdown(cells: pd.DataFrame) -> str:
     def cell(r):
+        if _failed(r):
+            return FAILED_MARK
         text = format_score(r.score, r.resolved, r.worse)
         return text if text == "n/a" else f"{text} ({format_number(r.noise_floor)})"
 
@@ -131,8 +146,8 @@ def to_paper_markdown(cells: pd.DataFrame) -> str:
 
 def to_paper_latex(cells: pd.DataFrame, label: str = "tab:waterbench") -> str:
     def cell(r):
-        text = latex_cell(format_score(r.score, r.resolved, r.worse))
-        if text == "n/a":
+        text = latex_cell(format_score(r.score, r.resolved, r.worse, _failed(r)))
+        if text in ("n/a", FAILED_MARK):
             return text
         return (f"\\makecell{{{text}\\\\ {{\\scriptsize "
                 f"({latex_cell(format_number(r.noise_floor))})}}}}")

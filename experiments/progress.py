@@ -1,4 +1,5 @@
-"""The study's progress bar (rich, on stderr): what is running now and how much is left.
+"""The study's progress bar (rich, on stderr): what is running now, how much is left and how
+many renders failed (a failed render also counts the comparisons it leaves out as done).
 
 Example::
 
@@ -25,6 +26,7 @@ class StudyProgress:
     def __init__(self, total: int, enabled: bool = True):
         self.total = total
         self.done = 0
+        self.failed = 0
         self.running: list[str] = []
         self.enabled = enabled and total > 0
         self._progress = None
@@ -55,11 +57,20 @@ class StudyProgress:
         self.done += 1
         self._update(advance=1)
 
+    def fail(self, label: str, skipped: int = 0) -> None:
+        """``label`` failed; ``skipped`` comparisons and budgets that needed it are left out."""
+        if label in self.running:
+            self.running.remove(label)
+        self.failed += 1
+        self.done += 1 + skipped
+        self._update(advance=1 + skipped)
+
     def _describe(self) -> str:
         left = self.total - self.done
         now = "; ".join(self.running[:3]) or "waiting"
         more = f" (+{len(self.running) - 3})" if len(self.running) > 3 else ""
-        return f"{left} left | {now}{more}"
+        failed = f" | {self.failed} failed" if self.failed else ""
+        return f"{left} left | {now}{more}{failed}"
 
     def _update(self, advance: int = 0) -> None:
         if self._progress is not None:

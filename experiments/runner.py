@@ -9,6 +9,7 @@ Layout of an output directory ``OUT``::
     OUT/budget_rows/<key>.json    one scene's error budget (``experiments.budget``)
     OUT/budget.parquet, .csv      the budget rows of the current plan, when the study asks
     OUT/tuning.json               the seed_tuned knobs per scene and effect (study ``tune``)
+    OUT/failures/, failures.csv   the renders that failed (``experiments.failures``)
 
 One run at a time holds ``OUT/.lock`` (``experiments.lock.StudyLock``: the owner's pid and
 host; a second ``study run`` on the same folder fails at once naming it, and a lock left by a
@@ -19,6 +20,10 @@ the reference's memory estimate (``reference.memory``).
 Re-running computes only what changed: a render whose key exists is reused and an evaluation
 whose rows exist is not recomputed. An interruption (Ctrl-C) keeps every finished render and
 row and writes the results of what is done.
+
+A render that fails does not stop the run: it is recorded (``experiments.failures``, and under
+``failures`` in ``study.json``), the evaluations and error budgets that need it are skipped and
+every other render, evaluation and budget is made. The next run tries it again.
 
 Example::
 
@@ -34,7 +39,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from experiments import budget, results
+from experiments import budget, failures, results
 from experiments.cache import clean_partials, is_cached, read_meta, render_dir
 from experiments.effects import EFFECTS, compare_dirs
 from experiments.executors import run_renders
@@ -58,6 +63,8 @@ class RunSummary:
     evaluations_cached: int
     wall_s: float
     budgets_done: int = 0  # scenes whose error budget was computed (not reused)
+    failures: tuple[dict, ...] = ()  # records of the renders that failed (experiments.failures)
+    skipped: int = 0  # evaluations and error budgets left out because a render failed
 
 
 def known_variants() -> dict[str, list[str]]:
@@ -90,8 +97,8 @@ def _run_study(study: Study, out_dir, *, executor, workers, scheduler, cache_dir
     for folder in (out_dir, out_dir / "rows", out_dir / "budget_rows", out_dir / "figures"):
         for tmp in folder.glob(".*.part"):  # files a killed write left (scene.images)
             tmp.unlink(missing_ok=True)
-    write_json(out_dir / "study.json", {"name": study.name, "source": study.source,
-                                        "cache_dir": str(cache_dir.resolve())})
+    records = failures.read_records(out_dir)  # earlier runs' failures: tried again below
+    write_study_info(out_dir, study, cache_dir, records)
     from experiments.tune_study import study_tunings, write_tuning_summary
 
     known = variants if variants is not None else known_variants()
@@ -104,6 +111,7 @@ def _run_study(study: Study, out_dir, *, executor, workers, scheduler, cache_dir
         plan = make_plan(study, known, tunings)
     todo, budget_todo, needed = renders_needed(plan, out_dir, cache_dir)
     budgets_missing = len(budget_todo)
+    all_budgets = list(budget_todo)
     cached = len(({k for e in plan.evaluations for k in (e.reference, e.noise, e.realtime)}
                   | {k for job in plan.budgets for k in job.renders}) - set(needed))
     for key in needed:  # refuse what would not fit before rendering anything
@@ -115,7 +123,7 @@ def _run_study(study: Study, out_dir, *, executor, workers, scheduler, cache_dir
             check_reference_fits(plan.renders[key])
     ready = {k for k in plan.renders if k not in needed}
     waiting = list(todo)
-    evaluated = 0
+    evaluated = failed = skipped = skipped_budgets = 0
 
     with StudyProgress(len(needed) + len(todo) + len(budget_todo),
                        enabled=show_progress) as progress:
@@ -138,20 +146,58 @@ def _run_study(study: Study, out_dir, *, executor, workers, scheduler, cache_dir
 
         def on_done(key, _meta):
             ready.add(key)
+            if records.pop(key, None) is not None:  # it failed before and worked now
+                failures.record_path(out_dir, key).unlink(missing_ok=True)
             progress.finish(plan.label(key))
             evaluate_ready()
+
+        def on_failed(key, error):
+            nonlocal failed, skipped, skipped_budgets
+            # everything of this run that needs it, also what another failure skipped already
+            blocked = [e for e in todo if key in (e.realtime, e.reference, e.noise)]
+            blocked_budgets = [b for b in all_budgets if key in b.renders]
+            scene = next(x.scene for x in blocked + blocked_budgets)
+            records[key] = failures.record_failure(out_dir, plan.renders[key], error, scene,
+                                                   blocked, blocked_budgets)
+            left_out = [e for e in blocked if e in waiting]
+            left_out_budgets = [b for b in blocked_budgets if b in budget_todo]
+            for item in left_out:
+                waiting.remove(item)
+            for item in left_out_budgets:
+                budget_todo.remove(item)
+            failed += 1
+            skipped += len(left_out) + len(left_out_budgets)
+            skipped_budgets += len(left_out_budgets)
+            progress.fail(plan.label(key), skipped=len(left_out) + len(left_out_budgets))
 
         try:
             evaluate_ready()
             run_renders(executor, [plan.renders[k] for k in needed], cache_dir,
                         workers=workers, scheduler=scheduler,
-                        on_start=lambda key: progress.start(plan.label(key)), on_done=on_done)
+                        on_start=lambda key: progress.start(plan.label(key)), on_done=on_done,
+                        on_failed=on_failed)
         finally:
             table = collect(plan, out_dir)
             budget.collect(plan.budgets, out_dir)
-    return RunSummary(out_dir, cache_dir, table, len(needed), cached, evaluated,
+            # a record stays while its render is still wanted and not made (an interrupted
+            # run keeps those it did not reach)
+            records = {k: r for k, r in records.items()
+                       if k in needed and not is_cached(cache_dir, plan.renders[k])}
+            shown = write_study_info(out_dir, study, cache_dir, records)
+    return RunSummary(out_dir, cache_dir, table, len(needed) - failed, cached, evaluated,
                       len(plan.evaluations) - len(todo), time.perf_counter() - start,
-                      budgets_missing - len(budget_todo))
+                      budgets_missing - len(budget_todo) - skipped_budgets, tuple(shown),
+                      skipped)
+
+
+def write_study_info(out_dir, study: Study, cache_dir: Path, records: dict) -> list[dict]:
+    """``OUT/study.json`` (name, source, cache, failures) and the failure files; returns the
+    failure records in order."""
+    shown = failures.write_summary(out_dir, records)
+    write_json(Path(out_dir) / "study.json", {
+        "name": study.name, "source": study.source, "cache_dir": str(cache_dir.resolve()),
+        "failures": shown})
+    return shown
 
 
 def renders_needed(plan: Plan, out_dir, cache_dir):

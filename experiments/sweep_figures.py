@@ -12,7 +12,9 @@ The x axis (``axis_scale``) is logarithmic when the swept values span a decade o
 sizes, biases); symmetric-logarithmic, linear around zero, when they also hold 0 or negative
 values; linear otherwise; string values (culling modes) are categories. The ticks are the swept
 values. A panel of errors whose values span two decades gets a logarithmic y axis
-(``error_scale``), so that small rates and where they cross stay visible.
+(``error_scale``), so that small rates and where they cross stay visible. Points whose render
+failed (``missing``, ``experiments.failures.missing_cells``) are left out of their lines and
+named in a note on the effect's first panel; the x axis still spans them.
 
 Example::
 
@@ -51,13 +53,20 @@ def panels(effect: str, metrics) -> list[tuple[str, ...]]:
     return result
 
 
-def sweep_values(values: pd.Series) -> tuple[np.ndarray, list[str] | None]:
-    """x positions of swept values: the numbers, or 0..n-1 with tick labels for strings."""
+def sweep_values(values: pd.Series, labels: list[str] | None = None
+                 ) -> tuple[np.ndarray, list[str] | None]:
+    """x positions of swept values: the numbers, or 0..n-1 with tick labels for strings
+    (``labels``: every category of the axis, so that a line missing one keeps its places)."""
     numbers = pd.to_numeric(values, errors="coerce")
-    if numbers.notna().all():
+    if numbers.notna().all() and labels is None:
         return numbers.to_numpy(float), None
-    labels = list(dict.fromkeys(values))
+    labels = labels if labels is not None else list(dict.fromkeys(values))
     return np.array([labels.index(v) for v in values], float), labels
+
+
+def categories(values: pd.Series) -> list[str] | None:
+    """The categories of an axis of swept values (None when they are numbers)."""
+    return sweep_values(values)[1]
 
 
 def axis_scale(x) -> tuple[str, dict]:
@@ -83,8 +92,9 @@ def band_limit(metric: str, scores: np.ndarray, floors: np.ndarray) -> float:
     return float(finite.max()) if finite.size else 0.0
 
 
-def _draw_line(ax, group: pd.DataFrame, metric: str, label: str, color, style: str) -> None:
-    x, labels = sweep_values(group.value)
+def _draw_line(ax, group: pd.DataFrame, metric: str, label: str, color, style: str,
+               labels: list[str] | None = None) -> None:
+    x, labels = sweep_values(group.value, labels)
     order = np.argsort(x, kind="stable")
     x = x[order]
     scores = group.score.to_numpy(float)[order]
@@ -128,13 +138,25 @@ def error_scale(scores) -> tuple[str, dict]:
     return "log", {}
 
 
-def sweep_figure(table: pd.DataFrame, parameter: str):
-    """The figure of one swept parameter: rows = effects, panels = metrics (see ``panels``)."""
+def failed_points(gone: pd.DataFrame) -> str:
+    """A note naming the sweep points of one effect that a failed render left out."""
+    points = [f"{scene} {variant} at {', '.join(dict.fromkeys(group.value))}"
+              for (scene, variant), group in gone.groupby(["scene", "variant"], sort=False)]
+    shown = "; ".join(points[:3]) + (f"; +{len(points) - 3} more" if len(points) > 3 else "")
+    return f"not shown, a render failed: {shown}"
+
+
+def sweep_figure(table: pd.DataFrame, parameter: str, missing: pd.DataFrame | None = None):
+    """The figure of one swept parameter: rows = effects, panels = metrics (see ``panels``);
+    ``missing`` holds the cells a failed render left out."""
     import matplotlib.pyplot as plt
 
     rows = table[table.parameter == parameter]
-    effects = [e for e in EFFECTS if e in set(rows.effect)]
-    layout = {e: panels(e, rows[rows.effect == e].metric.unique()) for e in effects}
+    gone = (missing[missing.parameter == parameter] if missing is not None
+            else rows.iloc[:0][["scene", "effect", "variant", "parameter", "value", "metric"]])
+    effects = [e for e in EFFECTS if e in set(rows.effect) | set(gone.effect)]
+    layout = {e: panels(e, set(rows[rows.effect == e].metric) | set(gone[gone.effect == e].metric))
+              for e in effects}
     columns = max(len(p) for p in layout.values())
     figure, axes = plt.subplots(len(effects), columns, figsize=(2.7 * columns,
                                                                 2.3 * len(effects)),
@@ -142,6 +164,10 @@ def sweep_figure(table: pd.DataFrame, parameter: str):
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     for i, effect in enumerate(effects):
         chosen = rows[rows.effect == effect]
+        left_out = gone[gone.effect == effect]
+        values = pd.concat([chosen.value, left_out.value], ignore_index=True) \
+            if not left_out.empty else chosen.value
+        labels = categories(values)
         groups = list(dict.fromkeys(zip(chosen.scene, chosen.variant)))
         for j in range(columns):
             ax = axes[i, j]
@@ -159,8 +185,12 @@ def sweep_figure(table: pd.DataFrame, parameter: str):
                     if len(metrics) > 1:
                         role = ROLES.get(metric)
                         label += f": {metric_label(metric)}" + (f" ({role})" if role else "")
-                    _draw_line(ax, group, metric, label, colors[k % len(colors)], style)
-            _set_x_axis(ax, chosen.value, parameter)
+                    _draw_line(ax, group, metric, label, colors[k % len(colors)], style,
+                               labels)
+            _set_x_axis(ax, values, parameter)
+            if j == 0 and not left_out.empty:
+                ax.text(0.02, 0.02, failed_points(left_out), transform=ax.transAxes,
+                        fontsize=5, color="tab:red", va="bottom", wrap=True)
             if not any(METRICS[m].higher_is_better for m in metrics):
                 scale, options = error_scale(chosen[chosen.metric.isin(metrics)].score)
                 ax.set_yscale(scale, **options)
@@ -169,9 +199,11 @@ def sweep_figure(table: pd.DataFrame, parameter: str):
                 for m in metrics))
             ax.set_ylabel(", ".join(metric_label(m) for m in metrics)
                           + _direction(metrics))
-            if j == 0 or len(metrics) > 1:
+            if (j == 0 or len(metrics) > 1) and ax.get_lines():
                 ax.legend(fontsize=5)
-    figure.suptitle(f"{parameter}; shaded: within the reference's noise floor", fontsize=7)
+    note = "; red: points not measured, a render failed (failures.csv)" if len(gone) else ""
+    figure.suptitle(f"{parameter}; shaded: within the reference's noise floor{note}",
+                    fontsize=7)
     figure.tight_layout()
     return figure
 

@@ -3,7 +3,8 @@
 One row per (scene, effect, variant) at the scene's own parameter values, one column per
 metric; each cell is the score, marked with ``*`` where it is *not* beyond the reference's
 noise floor (not resolved) and with ``†`` where a variant is worse than the seed beyond the
-noise floor (``experiments.flags``). Written as Markdown and as LaTeX (booktabs): the long
+noise floor (``experiments.flags``). A cell whose render failed (``experiments.failures``)
+reads ``failed``, with a note saying so. Written as Markdown and as LaTeX (booktabs): the long
 table, for an appendix; ``experiments.paper_table`` is the compact one.
 
 Example::
@@ -20,6 +21,7 @@ import pandas as pd
 
 from experiments import flags
 from experiments.effects import EFFECTS
+from experiments.failures import CELL_COLUMNS, FAILED_MARK, FAILED_NOTE
 from experiments.metrics import METRICS
 
 UNRESOLVED_MARK = "*"
@@ -51,8 +53,12 @@ def format_number(value: float) -> str:
     return f"{value:.4f}" if abs(value) < 1 else f"{value:.3f}"
 
 
-def format_score(score: float, is_resolved: bool, worse: bool = False) -> str:
-    """The score, then ``*`` if it is not resolved and the dagger if worse than the seed."""
+def format_score(score: float, is_resolved: bool, worse: bool = False,
+                 failed: bool = False) -> str:
+    """The score, then ``*`` if it is not resolved and the dagger if worse than the seed;
+    ``failed`` where a render the score needs failed."""
+    if failed:
+        return FAILED_MARK
     if math.isnan(score):
         return "n/a"
     return (format_number(score) + ("" if is_resolved else UNRESOLVED_MARK)
@@ -66,13 +72,38 @@ def worse_flags(rows: pd.DataFrame) -> pd.Series:
     return flags.worse_than_seed(rows)
 
 
-def summary_table(results: pd.DataFrame, tuning: list[dict] | None = None) -> pd.DataFrame:
+def with_missing(results: pd.DataFrame, missing: pd.DataFrame | None) -> pd.DataFrame:
+    """``results`` with a ``failed`` column, plus one row (score NaN, ``failed`` true) per
+    cell of ``missing`` (``experiments.failures.missing_cells``) that has no score."""
+    table = results.assign(failed=False)
+    if "worse_than_seed" not in table:
+        table["worse_than_seed"] = worse_flags(table).to_numpy()
+    if missing is None or missing.empty:
+        return table
+    measured = set(zip(*(table[c].astype(str) for c in CELL_COLUMNS)))
+    absent = missing[[cell not in measured for cell in zip(
+        *(missing[c].astype(str) for c in CELL_COLUMNS))]]
+    extra = absent.assign(score=math.nan, noise_floor=math.nan, resolved=False,
+                          worse_than_seed=False, failed=True,
+                          higher_is_better=[METRICS[m].higher_is_better if m in METRICS
+                                            else False for m in absent.metric])
+    if table.empty:
+        return extra.reset_index(drop=True)
+    return pd.concat([table, extra], ignore_index=True)
+
+
+def summary_table(results: pd.DataFrame, tuning: list[dict] | None = None,
+                  missing: pd.DataFrame | None = None) -> pd.DataFrame:
     """``tuning`` (``OUT/tuning.json``) adds to the note where the ``seed_tuned`` knobs were
-    fitted (``table.attrs["note"]``, which ``to_markdown`` and ``to_latex`` print)."""
-    rows = results[results.parameter == ""]
+    fitted (``table.attrs["note"]``, which ``to_markdown`` and ``to_latex`` print);
+    ``missing`` (``experiments.failures.missing_cells``) adds the ``failed`` cells."""
+    rows = with_missing(results, missing)
+    rows = rows[rows.parameter == ""]
     metric_order = [m for m in METRICS if m in set(rows.metric)]
-    cells = rows.assign(cell=[format_score(s, r, w) for s, r, w in zip(
-        rows.score, rows.resolved, worse_flags(rows))])
+    cells = rows.assign(cell=[format_score(s, r, w, f) for s, r, w, f in zip(
+        rows.score, rows.resolved, rows.worse_than_seed.astype(bool), rows.failed)])
+    if cells.empty:
+        return pd.DataFrame(columns=["scene", "effect", "variant"])
     table = cells.pivot_table(index=["scene", "effect", "variant"], columns="metric",
                               values="cell", aggfunc="first")
     table = table.reindex(columns=metric_order).fillna("")
@@ -83,10 +114,15 @@ def summary_table(results: pd.DataFrame, tuning: list[dict] | None = None) -> pd
         table.scene[i], effect_order.get(table.effect[i], 99), table.variant[i] != "seed",
         table.variant[i] != TUNED_VARIANT, table.variant[i]))
     table = table.iloc[order].reset_index(drop=True)
+    notes = []
     if tuning and (table.variant == TUNED_VARIANT).any():
         from experiments.tune_study import tuning_note
 
-        table.attrs["note"] = tuning_note(tuning)
+        notes.append(tuning_note(tuning))
+    if rows.failed.any():
+        notes.append(FAILED_NOTE)
+    if notes:
+        table.attrs["note"] = " ".join(notes)
     return table
 
 

@@ -112,3 +112,43 @@ def test_make_figures_writes_the_sweeps_and_the_tables(tmp_path):
             "summary.md"} <= written
     for name in written:
         assert (tmp_path / "figures" / name).stat().st_size > 0
+
+
+def test_points_whose_render_failed_are_left_out_and_named():
+    import matplotlib.pyplot as plt
+    import pandas as pd
+
+    rows = [r for r in sweep_rows() if not (r["effect"] == "caustics" and r["value"] == "128")]
+    missing = pd.DataFrame([{"scene": "pool", "effect": "caustics", "variant": "seed",
+                             "parameter": "realtime.caustic_map_size", "value": "128",
+                             "metric": m} for m in ("mae", "rmse", "ssim")])
+    figure = sweep_figure(results_table(rows), "realtime.caustic_map_size", missing)
+    try:
+        caustics = figure.axes[0]
+        assert list(caustics.get_lines()[0].get_xdata()) == [32, 512]
+        assert [t.get_text() for t in caustics.texts] == [
+            "not shown, a render failed: pool seed at 128"]
+        assert not figure.axes[3].texts  # shadows lost nothing
+        assert "a render failed" in figure._suptitle.get_text()
+    finally:
+        plt.close(figure)
+
+
+def test_a_category_whose_render_failed_keeps_the_others_in_place():
+    import matplotlib.pyplot as plt
+    import pandas as pd
+
+    rows = [result_row(effect="shadows", metric="mae", score=s, parameter="realtime.culling",
+                       value=v) for v, s in (("back", 0.1), ("none", 0.3))]
+    missing = pd.DataFrame([{"scene": "pool", "effect": "shadows", "variant": "seed",
+                             "parameter": "realtime.culling", "value": "front",
+                             "metric": "mae"}])
+    table = results_table(rows)
+    figure = sweep_figure(table, "realtime.culling", missing)
+    try:
+        ax = figure.axes[0]
+        labels = [t.get_text() for t in ax.get_xticklabels()]
+        x = list(ax.get_lines()[0].get_xdata())
+        assert [labels[int(i)] for i in x] == ["back", "none"] and "front" in labels
+    finally:
+        plt.close(figure)
