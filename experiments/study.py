@@ -6,7 +6,7 @@ file and the dotted key, which the command line prints as one line with exit sta
     name = "smoke"                    # default: the file's stem
     description = "..."
     scenes = ["pool"]                 # shipped scene names or TOML paths (relative to this file)
-    effects = ["caustics", "shadows"] # default: all eight
+    effects = ["caustics", "shadows"] # default: every effect
     size = [96, 96]                   # image width, height (pixels); default: each scene's own
     quality = "preview"               # reference quality: preview | standard | paper
     seeds = [0, 1]                    # reference seeds: the reference, and its noise-floor twin

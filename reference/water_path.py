@@ -24,9 +24,9 @@ nothing else:
 - Russian roulette after ``rr_depth`` vertices, at most ``max_depth``: a path survives with
   probability min(max(weight) / ``rr_weight``, 0.95) and is divided by it. Its weight is the
   share of its pixel's radiance it can still carry, so a path under the water that keeps a
-  tenth or more of it (``RR_WEIGHT``) survives (bar the 5 % that bound its length); roulette on
-  the bare weight killed those and multiplied the survivors, which made most of the water's
-  noise (on the pool, the same samples are 2.3 times less noisy this way for 15 % more time);
+  tenth or more of it (``RR_WEIGHT``) survives (bar the 5 % that bound its length), where
+  roulette on the bare weight would kill those and multiply the survivors, the water's main
+  source of noise;
 - the camera ray's first intersection is traced once and shared by both branches of the split.
 
 The sun itself is no emitter of the hybrid scene (its light is in the receivers' emission and in
