@@ -6,7 +6,7 @@ STAMP := $(VENV)/.installed
 STUDY ?= default
 STUDY_OUT ?= results/$(STUDY)
 
-.PHONY: setup system study test lint bench clean
+.PHONY: setup system study test test-nightly lint bench clean
 
 setup: system $(STAMP)
 
@@ -23,8 +23,14 @@ study: setup
 	$(BIN)/waterbench study run $(STUDY) --out $(STUDY_OUT)
 	$(BIN)/waterbench study figures $(STUDY_OUT)
 
+# The suite a developer runs often: everything but the `slow` tests, the `generated` ones with a
+# few inputs each. The nightly run is the rest: every `slow` test and the `generated` ones at
+# their thorough profile (tests/conftest.py).
 test: setup lint
-	$(BIN)/python -m pytest
+	$(BIN)/python -m pytest -m "not slow"
+
+test-nightly: setup
+	$(BIN)/python -m pytest -m "slow or generated"
 
 lint: setup
 	$(BIN)/ruff check .

@@ -1,11 +1,14 @@
-"""Suite-wide settings: the hypothesis profiles of the fuzz tests and their tally, and the
-``gl`` fixture (the headless OpenGL context, or a skip).
+"""Suite-wide settings: the hypothesis profiles of the generated-input tests and their tally,
+and the ``gl`` fixture (the headless OpenGL context, or a skip).
 
-The fuzz tests (``tests/fuzz``, marked ``slow``) run the ``thorough`` profile, 1,000 generated
-inputs per kind, when the ``-m`` expression asks for slow tests (``pytest -m slow tests/fuzz``);
-without one (``make test``) they run the ``default`` profile, 25 inputs per kind, so that the
-suite stays fast. ``WATERBENCH_FUZZ=default|thorough`` overrides the choice. The terminal
-summary prints, per kind, how many inputs were tried and which exit codes they got.
+The tests marked ``generated`` (the fuzz tests of ``tests/fuzz``, the viewer's random key
+sequences) run the ``thorough`` profile (1,000 inputs per fuzzed kind) when the ``-m``
+expression asks for ``slow`` or ``generated`` tests, not negated (``make test-nightly``:
+``pytest -m "slow or generated"``); otherwise (``make test``: ``pytest -m "not slow"``) they
+run the ``default`` profile (25 inputs per kind), so that the suite stays fast.
+``WATERBENCH_FUZZ=default|thorough`` overrides the choice. The terminal summary prints, per
+kind, how many inputs were tried and which exit codes they got, and per renderer what the
+generated scenes held and how they ended (``tests.fuzz.tally``).
 """
 
 from __future__ import annotations
@@ -16,23 +19,24 @@ import re
 import pytest
 from hypothesis import HealthCheck, settings
 
-from tests.fuzz.tally import FUZZ_TALLY
+from tests.fuzz.tally import FUZZ_TALLY, SCENE_TALLY
 
 settings.register_profile("default", max_examples=25, deadline=None, derandomize=True,
                           suppress_health_check=[HealthCheck.too_slow,
                                                  HealthCheck.function_scoped_fixture])
 settings.register_profile("thorough", max_examples=1000, deadline=None,
                           suppress_health_check=list(HealthCheck))
-# "slow" in the -m expression, not negated ("-m slow", "-m 'slow and not gl'")
-_ASKS_FOR_SLOW = re.compile(r"(?<!not )\bslow\b")
+# "slow" or "generated" in the -m expression, not negated ("-m slow", "-m 'slow or generated'",
+# "-m 'generated and not gl'")
+_ASKS_FOR_THOROUGH = re.compile(r"(?<!not )\b(slow|generated)\b")
 
 
 def fuzz_profile(mark_expression: str, override: str | None) -> str:
     """The hypothesis profile of this run: ``override`` if given, else ``thorough`` when the
-    ``-m`` expression selects slow tests, else ``default``."""
+    ``-m`` expression selects slow or generated tests, else ``default``."""
     if override:
         return override
-    return "thorough" if _ASKS_FOR_SLOW.search(mark_expression or "") else "default"
+    return "thorough" if _ASKS_FOR_THOROUGH.search(mark_expression or "") else "default"
 
 
 def pytest_configure(config):
@@ -53,9 +57,14 @@ def gl():
 
 
 def pytest_terminal_summary(terminalreporter):
-    if not FUZZ_TALLY:
-        return
-    terminalreporter.section("fuzzed inputs")
-    for kind, codes in sorted(FUZZ_TALLY.items()):
-        shown = ", ".join(f"exit {code}: {n}" for code, n in sorted(codes.items()))
-        terminalreporter.write_line(f"{kind}: {sum(codes.values())} inputs ({shown})")
+    if FUZZ_TALLY:
+        terminalreporter.section("fuzzed inputs")
+        for kind, codes in sorted(FUZZ_TALLY.items()):
+            shown = ", ".join(f"exit {code}: {n}" for code, n in sorted(codes.items()))
+            terminalreporter.write_line(f"{kind}: {sum(codes.values())} inputs ({shown})")
+    if SCENE_TALLY:
+        terminalreporter.section("generated scenes")
+        for renderer, labels in sorted(SCENE_TALLY.items()):
+            shown = ", ".join(f"{label}: {n}" for label, n in sorted(labels.items())
+                              if label != "scenes")
+            terminalreporter.write_line(f"{renderer}: {labels['scenes']} scenes ({shown})")

@@ -2,17 +2,30 @@
 their buffers one file at a time, so that a SIGKILL lands mid-render, mid-rows or
 mid-figures. Each render started is appended to LOG. Used by test_kill_resume.py.
 
-    python kill_driver.py STUDY.toml OUT LOG [--figures]
+The driver imports the harness once, then serves runs: for each line read on stdin, a JSON
+list ``[STUDY, OUT, LOG, FIGURES]`` (FIGURES: also run ``study figures``), it forks a child
+process that runs the study commands (a real process, which the test kills with SIGKILL),
+prints the child's pid, waits for it and prints ``exit N`` (N negative: the signal that ended
+it). The child's output goes to /dev/null, its tracebacks to the driver's stderr::
+
+    echo '["study.toml", "out", "renders.log", true]' | python kill_driver.py
 """
 
 from __future__ import annotations
 
+import json
+import os
 import sys
 import time
+import traceback
 import zlib
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+LOG = ""  # set in each child before its run
+# imported lazily by the study commands: loaded here once so that each run starts at once
+PRELOADED = ("pandas", "pyarrow.parquet", "scipy.stats", "skimage.metrics", "colour",
+             "flip_evaluator", "matplotlib.pyplot")
 
 
 def _fake(renderer):
@@ -39,8 +52,14 @@ def _fake(renderer):
     return render
 
 
-if __name__ == "__main__":
-    study, out, LOG = sys.argv[1:4]
+def _prepare():
+    import importlib
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    for name in PRELOADED:
+        importlib.import_module(name)
     import realtime
     import reference
     from experiments import cache
@@ -48,9 +67,40 @@ if __name__ == "__main__":
     realtime.render_realtime = _fake("realtime")
     reference.render_reference = _fake("reference")
     cache.code_version = lambda renderer: "fixed"  # the keys must not follow source edits
+
+
+def _study(study: str, out: str, figures: bool) -> int:
     from experiments.cli import main
 
     code = main(["study", "run", study, "--out", out, "--workers", "0", "--no-progress"])
-    if code == 0 and "--figures" in sys.argv:
+    if code == 0 and figures:
         code = main(["study", "figures", out])
-    sys.exit(code)
+    return code
+
+
+def _child(study: str, out: str, figures: bool) -> None:
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, 1)
+    try:
+        code = _study(study, out, figures)
+    except BaseException:  # shown on the driver's stderr; the test sees the exit status
+        traceback.print_exc()
+        code = 1
+    sys.stderr.flush()
+    os._exit(code)
+
+
+if __name__ == "__main__":
+    _prepare()
+    from experiments.cli import main  # noqa: F401  (imported before the first fork)
+
+    for line in sys.stdin:
+        study, out, LOG, figures = json.loads(line)
+        sys.stdout.flush()
+        sys.stderr.flush()
+        pid = os.fork()
+        if pid == 0:
+            _child(study, out, figures)
+        print(pid, flush=True)
+        _, status = os.waitpid(pid, 0)
+        print(f"exit {os.waitstatus_to_exitcode(status)}", flush=True)

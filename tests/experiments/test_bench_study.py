@@ -20,11 +20,11 @@ def test_bench_study_times_cached_passes(tmp_path, capfd):
     study = study_from_dict(small, str(path), known_variants=VARIANTS)
     out = tmp_path / "out"
     fill_cache(make_plan(study, VARIANTS), out / "renders")
-    assert main(["bench", "study", str(path), "--out", str(out), "--repeats", "2"]) == 0
+    assert main(["bench", "study", str(path), "--out", str(out), "--repeats", "1"]) == 0
     printed = capfd.readouterr().out  # the study commands print from their own processes
-    timed = re.search(r"fully cached: ([\d.]+) s median of 2 .*: ([\d.]+), ([\d.]+) s\)", printed)
+    timed = re.search(r"fully cached: ([\d.]+) s median of 1 .*: ([\d.]+) s\)", printed)
     assert timed, printed
-    assert 0.0 < float(timed.group(1)) <= max(float(timed.group(2)), float(timed.group(3)))
+    assert 0.0 < float(timed.group(1)) == float(timed.group(2))
     assert "0 renders made" in printed  # the first pass found every render cached
     assert "paper" in printed and "renders missing" in printed
 

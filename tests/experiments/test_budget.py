@@ -57,8 +57,10 @@ def test_a_best_variant_that_does_not_exist_is_an_error():
 
 @pytest.fixture(scope="module")
 def finished(tmp_path_factory):
+    """A budget study of one effect: the budget renders every configuration whatever the
+    study's effects, and the figures hold one crops figure beside the budget's."""
     out = tmp_path_factory.mktemp("budget") / "out"
-    study = budget_study()
+    study = budget_study(effects=["fresnel"], sweeps=[])
     fill_cache(make_plan(study, KNOWN), out / "renders")
     summary = runner.run_study(study, out, show_progress=False, variants=KNOWN)
     return study, out, summary

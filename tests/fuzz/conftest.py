@@ -4,8 +4,9 @@
   ``meta.json`` records the resolved pool scene (what ``compare --set`` checks);
 - ``study_folder``: the output folder of a small synthetic study (two effects: results, rows,
   cached renders), what ``study check`` and ``study figures`` read;
-- every fuzz module is marked ``slow`` (``pytestmark``): ``pytest -m slow tests/fuzz`` runs
-  1,000 inputs per kind (``tests/conftest.py``), a plain ``pytest`` 25.
+- every fuzz module is marked ``generated`` (``pytestmark``): ``pytest -m generated tests/fuzz``
+  (and ``make test-nightly``) runs 1,000 inputs per kind (``tests/conftest.py``), ``make test``
+  and a plain ``pytest`` 25.
 """
 
 from __future__ import annotations

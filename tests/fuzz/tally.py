@@ -6,3 +6,7 @@ from __future__ import annotations
 import collections
 
 FUZZ_TALLY: dict[str, collections.Counter] = collections.defaultdict(collections.Counter)
+
+# Per renderer, how many generated scenes (tests/scene_strategies.py) were tried, what they held
+# (tests/scene_features.py) and how each ended: rendered, or refused with the key named.
+SCENE_TALLY: dict[str, collections.Counter] = collections.defaultdict(collections.Counter)

@@ -7,7 +7,8 @@ never a traceback, a hang or a NaN in what was accepted.
 - thresholds TOML: ``waterbench study check DIR --thresholds FILE`` on a synthetic study's
   results (exit 1 is a valid file whose bounds the results cross).
 
-``pytest -m slow tests/fuzz`` runs 1,000 inputs per kind (see tests/conftest.py).
+``pytest -m generated tests/fuzz`` runs 1,000 inputs per kind, ``make test`` 25 (see
+tests/conftest.py).
 """
 
 from __future__ import annotations
@@ -26,7 +27,7 @@ from experiments.thresholds import THRESHOLDS_PATH, load_thresholds
 from scene.loading import load_scene, shipped_scenes, to_dict
 from tests.fuzz.tally import FUZZ_TALLY
 
-pytestmark = pytest.mark.slow
+pytestmark = pytest.mark.generated
 
 POOL = shipped_scenes()["pool"].read_bytes()
 SMOKE = (Path("experiments/studies/smoke.toml")).read_bytes()

@@ -9,7 +9,8 @@ among 48x40 ones, missing, extra and foreign channels, NaN and infinite pixels; 
 type, an unknown key, a NaN or a value other than the ``--set`` asked for; a results table or
 ``study.json`` truncated, garbage or empty; a buffer of a cached render the figures read.
 
-``pytest -m slow tests/fuzz`` runs 1,000 inputs per kind (see tests/conftest.py).
+``pytest -m generated tests/fuzz`` runs 1,000 inputs per kind, ``make test`` 25 (see
+tests/conftest.py).
 """
 
 from __future__ import annotations
@@ -31,7 +32,7 @@ from study_fixtures import synthetic_buffers
 from experiments.effects import EFFECTS
 from tests.fuzz.tally import FUZZ_TALLY
 
-pytestmark = pytest.mark.slow
+pytestmark = pytest.mark.generated
 
 STEMS = sorted(synthetic_buffers())
 HEADER = {"compression": OpenEXR.ZIP_COMPRESSION, "type": OpenEXR.scanlineimage}

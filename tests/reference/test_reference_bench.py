@@ -3,6 +3,7 @@ seeds, the reference's own seed-to-seed SSIM and mean radiance."""
 
 from __future__ import annotations
 
+import functools
 import re
 
 import pytest
@@ -12,12 +13,19 @@ from experiments.cli import main
 pytestmark = pytest.mark.mitsuba
 
 
-def test_bench_reference_prints_rate_times_and_noise(capsys):
+def test_bench_reference_prints_rate_times_and_noise(capsys, monkeypatch):
+    from reference import bench
+    from reference.quality import preset
+
+    # the light tracer timed on the preview water mesh: the standard one takes seconds to build
+    monkeypatch.setattr(bench, "photon_throughput",
+                        functools.partial(bench.photon_throughput, quality="preview"))
+    triangles = 2 * preset("preview").water_resolution ** 2
     code = main(["bench", "reference", "--photons", str(1 << 18), "--size", "24x24",
                  "--quality", "preview", "--seeds", "2"])
     printed = capsys.readouterr().out
     assert code == 0, printed
-    rate = re.search(r"= ([\d.]+) M paths/s", printed)
+    rate = re.search(rf"= ([\d.]+) M paths/s \(water mesh {triangles} triangles\)", printed)
     assert rate and float(rate.group(1)) > 0
     assert printed.count("  total ") == 2
     noise = re.search(r"composite SSIM ([\d.]+), on the water ([\d.]+)", printed)

@@ -1,7 +1,8 @@
 """Reference on demand (key ``t``): the render runs in a background process while frames keep
 coming, then real-time | reference | error is shown with that frame's per-effect scores.
 The plumbing runs with a stand-in renderer (``fake_reference``, the real-time buffers with a
-known Fresnel offset); one real Mitsuba run at a tiny size and sample count checks the rest."""
+known Fresnel offset) that the test holds until it has drawn frames; one real Mitsuba run at a
+tiny size and sample count checks the rest."""
 
 from __future__ import annotations
 
@@ -12,11 +13,13 @@ import numpy as np
 import pytest
 
 from scene.loading import load_scene
-from tests.viewer.fake_reference import FRESNEL_OFFSET
+from tests.viewer.fake_reference import FRESNEL_OFFSET, RELEASE_FILE
 from viewer.live import LiveView
 from viewer.session import ViewerSession
 
 FAKE = "tests.viewer.fake_reference:render"
+HELD = "tests.viewer.fake_reference:render_when_released"
+FRAMES_WHILE_HELD = 3
 TIMEOUT_SECONDS = 120
 
 
@@ -40,13 +43,18 @@ def run_until_done(session) -> int:
 
 @pytest.mark.gl
 def test_reference_job_plumbing_with_a_stand_in_renderer(gl):
-    session = session_for(gl, (64, 48), "preview", FAKE)
+    session = session_for(gl, (64, 48), "preview", HELD)
     try:
         session.press("t")
         job = session.job
-        drawn_meanwhile = run_until_done(session)
+        for _ in range(FRAMES_WHILE_HELD):  # the viewer keeps drawing while the job runs
+            assert session.frame().shape == (48, 64, 3)
+            session.advance(1 / 30)
+            assert job.poll() == "running"
+            assert "rendering" in job.progress_line()
+        (job.folder / RELEASE_FILE).touch()
+        run_until_done(session)
         assert job.state == "done", job.error
-        assert drawn_meanwhile >= 1  # the viewer kept drawing while the reference ran
         shown = session.frame()
         assert shown.shape == (48, 3 * 64, 3)  # real-time | reference | error
         scores = session.comparison["scores"]
@@ -81,7 +89,7 @@ def test_failed_reference_is_one_line_and_the_viewer_goes_on(gl):
 
 @pytest.mark.gl
 @pytest.mark.mitsuba
-@pytest.mark.slow  # 40 s measured on 2 shared cores (load average 13): Mitsuba start-up and JIT
+@pytest.mark.slow  # Mitsuba start-up and kernel compilation, in the job's own process
 def test_real_reference_on_demand_at_a_tiny_size(gl):
     from reference.quality import preset
 

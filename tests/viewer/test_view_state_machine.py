@@ -8,8 +8,9 @@ and frames with no key. After every step each frame drawn (HUD, help or comparis
 is finite display RGB in [0, 1] of the frame's size (three frames wide while the comparison is
 shown), the variants are those the keys asked for and the HUD's line names each of them.
 
-How many sequences it plays follows the ``-m`` expression like the fuzz tests
-(``tests/conftest.py``): a handful in a plain run, many under ``pytest -m slow``.
+How many sequences it plays follows the ``-m`` expression like the fuzz tests (marked
+``generated``, ``tests/conftest.py``): a handful in ``make test``, many under ``pytest -m
+generated`` (``make test-nightly``).
 ``test_every_key_of_the_key_map_draws_a_frame`` presses every key once, in the table's order,
 so that the plain run covers each key whatever the sequences drew.
 """
@@ -133,7 +134,7 @@ class ViewerMachine(RuleBasedStateMachine):
 
 
 @pytest.mark.gl
-@pytest.mark.slow  # selected by -m slow for its many sequences; a plain run plays a handful
+@pytest.mark.generated  # a handful of sequences in make test, many in the nightly run
 def test_random_key_sequences_keep_the_viewer_drawing(tiny_live, tmp_path, pytestconfig):
     profile = fuzz_profile(pytestconfig.getoption("markexpr"), os.environ.get("WATERBENCH_FUZZ"))
     sequences, steps = RUNS[profile]
