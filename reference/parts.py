@@ -46,6 +46,9 @@ class Part:
         return (self.uvs - self.uv_min) / self.uv_size
 
 
+MIN_SIDE = 2  # texels: the smallest bitmap Mitsuba's textures take
+
+
 @dataclass(frozen=True)
 class TexelGrid:
     width: int
@@ -55,8 +58,11 @@ class TexelGrid:
 
     @classmethod
     def for_part(cls, part: Part, texels_per_metre: float, max_side: int = 2048) -> TexelGrid:
+        """The grid of ``texels_per_metre`` over the part, at least ``MIN_SIDE`` texels a side:
+        a part narrower than a texel (a thin box's face) still becomes a Mitsuba bitmap,
+        which takes no image under 2 x 2."""
         density = texels_per_metre * part.texel_scale
-        w, h = (int(np.clip(np.ceil(s * density), 1, max_side)) for s in part.uv_size)
+        w, h = (int(np.clip(np.ceil(s * density), MIN_SIDE, max_side)) for s in part.uv_size)
         return cls(w, h, part.uv_min, part.uv_size)
 
     @property

@@ -81,3 +81,17 @@ def test_outside_of_the_block_is_coarser_unless_the_camera_faces_it():
     far = with_overrides(scene, {"camera.position.2": 15.0})
     assert {p.name: p for p in receiver_parts(far)}["side_south"].texel_scale == 1.0
     assert {p.name: p for p in receiver_parts(far)}["side_north"].texel_scale == 0.25
+
+
+def test_a_part_narrower_than_a_texel_gets_a_grid_mitsuba_takes():
+    """A thin box (1 cm thick) has faces under one preview texel wide: each grid is at least
+    2 x 2 texels, the smallest bitmap Mitsuba's textures take (a 5 x 1 emission texture made
+    the reference raise), and its texels still tile the part."""
+    thin = SceneObject(kind="box", center=(0.0, -0.5, 0.0), size=(0.3, 0.01, 0.01))
+    parts = split_mesh(object_mesh(thin, 0))
+    density = preset("preview").caustic_texels_per_metre
+    grids = [TexelGrid.for_part(p, density) for p in parts]
+    assert min(min(g.width, g.height) for g in grids) == 2
+    for part, grid in zip(parts, grids):
+        np.testing.assert_allclose(grid.texel_area * grid.width * grid.height,
+                                   part.uv_size[0] * part.uv_size[1])
