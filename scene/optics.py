@@ -22,7 +22,10 @@ def fresnel_dielectric(cos_incident, eta) -> np.ndarray:
     eta = np.asarray(eta, np.float64)
     sin_t2 = (1.0 - cos_i**2) / eta**2
     total = sin_t2 >= 1.0
-    cos_t = np.sqrt(np.clip(1.0 - sin_t2, 0.0, 1.0))
+    # past the critical angle R is 1 and cos_t is 0, and so is cos_i at grazing incidence:
+    # there cos_t is taken as 1 so that the formulas, whose value those lanes do not use,
+    # divide by a positive number
+    cos_t = np.where(total, 1.0, np.sqrt(np.clip(1.0 - sin_t2, 0.0, 1.0)))
     r_s = (cos_i - eta * cos_t) / (cos_i + eta * cos_t)
     r_p = (eta * cos_i - cos_t) / (eta * cos_i + cos_t)
     return np.where(total, 1.0, 0.5 * (r_s**2 + r_p**2))

@@ -30,6 +30,13 @@ def test_total_internal_reflection_from_inside():
     assert fresnel_schlick(beyond[0], 1.0 / N_WATER) == 1.0
 
 
+def test_grazing_incidence_past_the_critical_angle_reflects_everything_without_dividing_0_by_0():
+    # cos_i = 0 with eta <= 1 (water of index 1, or from inside the water): cos_t is 0 too;
+    # numpy's warning of a 0 / 0 is an error under pytest's settings
+    np.testing.assert_array_equal(fresnel_dielectric(0.0, np.array([1.0, 1.0 / N_WATER])), 1.0)
+    assert fresnel_dielectric(0.0, N_WATER) == 1.0
+
+
 def test_reflectance_plus_transmittance_is_one():
     cos = np.cos(np.radians(np.linspace(0, 89.9, 200)))
     r = fresnel_dielectric(cos, N_WATER)
