@@ -112,8 +112,11 @@ def medium_dict(scene: Scene) -> dict | None:
     sigma = [float(s) for s in scene.water.absorption]
     if max(sigma) <= 0.0:
         return None
-    return {"type": "homogeneous", "albedo": 0.0, "scale": 1.0,
-            "sigma_t": {"type": "rgb", "value": sigma}}
+    # Mitsuba reads an "rgb" value as a reflectance in [0, 1]: the coefficients go in as
+    # their shares of the largest, which becomes the medium's scale (1/m)
+    largest = max(sigma)
+    return {"type": "homogeneous", "albedo": 0.0, "scale": largest,
+            "sigma_t": {"type": "rgb", "value": [s / largest for s in sigma]}}
 
 
 def build_scene(scene: Scene, parts: list[Part], flavour: str, *, size, spp: int,

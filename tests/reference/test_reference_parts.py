@@ -95,3 +95,18 @@ def test_a_part_narrower_than_a_texel_gets_a_grid_mitsuba_takes():
     for part, grid in zip(parts, grids):
         np.testing.assert_allclose(grid.texel_area * grid.width * grid.height,
                                    part.uv_size[0] * part.uv_size[1])
+
+
+@pytest.mark.mitsuba
+def test_murky_water_absorbing_more_than_one_per_metre_loads_as_a_medium():
+    """Mitsuba reads an "rgb" value as a reflectance in [0, 1], so coefficients above 1/m
+    made loading the water's medium raise: they go in as shares of the largest, which is the
+    medium's scale, and their product is the scene's absorption."""
+    from reference.mitsuba_scene import medium_dict
+    from reference.variant import activate
+
+    mi = activate()
+    murky = with_overrides(load_scene("pond"), {"water.absorption": [1.5, 0.5, 0.2]})
+    params = mi.traverse(mi.load_dict(medium_dict(murky)))
+    sigma = params["scale"] * np.asarray(params["sigma_t.value.value"]).ravel()
+    np.testing.assert_allclose(sigma, [1.5, 0.5, 0.2], rtol=1e-6)
