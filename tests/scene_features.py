@@ -18,10 +18,13 @@ examples per hypothesis profile; ``tally(renderer, data, outcome)`` adds one sce
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
+import numpy as np
 from hypothesis import settings
 
 from scene.errors import SceneError
+from scene.images import read_exr
 from tests.fuzz.tally import SCENE_TALLY
 
 # the keys of the loader's rules between fields (scene.loading, scene.renderable) that a drawn
@@ -134,3 +137,12 @@ def refusal_outcome(error: SceneError) -> str:
 def per_profile(default: int, thorough: int) -> int:
     """A number of examples for the hypothesis profile that tests/conftest.py loaded."""
     return thorough if settings.get_current_profile_name() == "thorough" else default
+
+
+def assert_finite_render(out, size) -> None:
+    """Every EXR a render wrote into ``out`` is finite, and its final image ``size`` big."""
+    outputs = {path.stem: read_exr(path) for path in Path(out).glob("*.exr")}
+    assert outputs["final"].shape == (size[1], size[0], 3)
+    for name, image in outputs.items():
+        bad = int((~np.isfinite(image)).sum())
+        assert bad == 0, f"{name}.exr has {bad} NaN or infinite values"

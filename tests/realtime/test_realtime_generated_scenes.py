@@ -15,7 +15,6 @@ from __future__ import annotations
 import tempfile
 from pathlib import Path
 
-import numpy as np
 import pytest
 import tomli_w
 from hypothesis import given, note, settings
@@ -26,8 +25,7 @@ from realtime.gpu_scene import MAX_WAVES
 from realtime.render import GEOMETRIES
 from realtime.variants import effect_variants
 from scene.errors import SceneError
-from scene.images import read_exr
-from tests.scene_features import per_profile, refusal_outcome, tally
+from tests.scene_features import assert_finite_render, per_profile, refusal_outcome, tally
 from tests.scene_strategies import load_drawn, scene_dicts
 
 pytestmark = [pytest.mark.gl, pytest.mark.generated]
@@ -54,9 +52,5 @@ def test_a_drawn_scene_renders_finite_buffers_or_is_refused_on_load(gl, data, va
         out = Path(folder) / "render"
         render_realtime(scene, out, size=size, variants=variants, geometry=geometry,
                         warm_frames=1)
-        buffers = {path.stem: read_exr(path) for path in out.glob("*.exr")}
-        assert buffers["final"].shape == (size[1], size[0], 3)
-        for name, image in buffers.items():
-            bad = int((~np.isfinite(image)).sum())
-            assert bad == 0, f"{name}.exr has {bad} NaN or infinite values"
+        assert_finite_render(out, size)
     tally("realtime", data, "rendered")

@@ -22,15 +22,13 @@ import dataclasses
 import tempfile
 from pathlib import Path
 
-import numpy as np
 import pytest
 import tomli_w
 from hypothesis import Phase, given, note, settings
 
 from reference.quality import preset
 from scene.errors import SceneError
-from scene.images import read_exr
-from tests.scene_features import per_profile, refusal_outcome, tally
+from tests.scene_features import assert_finite_render, per_profile, refusal_outcome, tally
 from tests.scene_strategies import load_drawn, scene_dicts
 
 pytestmark = [pytest.mark.mitsuba, pytest.mark.generated]
@@ -54,9 +52,5 @@ def test_a_drawn_scene_renders_finite_outputs_or_is_refused_on_load(data):
         size = scene.camera.resolution
         out = Path(folder) / "render"
         render_reference(scene, out, size=size, quality=QUALITY, seed=0)
-        outputs = {path.stem: read_exr(path) for path in out.glob("*.exr")}
-        assert outputs["final"].shape == (size[1], size[0], 3)
-        for name, image in outputs.items():
-            bad = int((~np.isfinite(image)).sum())
-            assert bad == 0, f"{name}.exr has {bad} NaN or infinite values"
+        assert_finite_render(out, size)
     tally("reference", data, "rendered")
