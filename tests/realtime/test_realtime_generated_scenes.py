@@ -6,8 +6,10 @@ the key of one of its rules.
 
 Each scene is drawn with a variant of every effect and a geometry path. ``make test`` renders
 5 scenes, ``make test-nightly`` (or ``pytest -m generated``) 300: the profiles of
-``tests/conftest.py``, both derandomized so that a run draws the same scenes every time. The
-terminal summary tallies what they held. A failure prints the scene's TOML.
+``tests/conftest.py``, both derandomized so that the same command draws the same scenes every
+time (hypothesis also draws constants it finds in the loaded modules, so another selection of
+test files, or changed code, draws others). The terminal summary tallies what they held. A
+failure prints the scene's TOML.
 """
 
 from __future__ import annotations

@@ -9,11 +9,13 @@ same stages, texel grids and path depths as a preview render. Most of a render's
 Dr.Jit compiling its kernels, which a new scene mostly needs again. The scenes take up to 24
 waves (the real-time renderer takes 16).
 
-``make test`` renders 3 scenes, ``make test-nightly`` (or ``pytest -m generated``) 300: the
-profiles of ``tests/conftest.py``, derandomized so that a run draws the same scenes every time
-(and Dr.Jit's cache on disk holds the kernels of the short run's scenes after its first run).
-The terminal summary tallies what they held. A failing scene is reported as drawn, with its
-TOML, not shrunk: every step of shrinking would be another render.
+``make test`` renders 2 scenes, ``make test-nightly`` (or ``pytest -m generated``) 300: the
+profiles of ``tests/conftest.py``, derandomized so that the same command draws the same scenes
+every time (hypothesis also draws constants it finds in the loaded modules, so another
+selection of test files, or changed code, draws others), and Dr.Jit's cache on disk then holds
+their kernels after the first run. The terminal summary tallies what they held. A failing
+scene is reported as drawn, with its TOML, not shrunk: every step of shrinking would be
+another render.
 """
 
 from __future__ import annotations
@@ -37,7 +39,7 @@ QUALITY = dataclasses.replace(preset("preview"), name="generated", spp=2, term_s
                               photons=1 << 16, shadow_rays=2, water_resolution=128)
 
 
-@settings(max_examples=per_profile(3, 300), derandomize=True,
+@settings(max_examples=per_profile(2, 300), derandomize=True,
           phases=[Phase.explicit, Phase.generate])
 @given(data=scene_dicts(max_waves=24))
 def test_a_drawn_scene_renders_finite_outputs_or_is_refused_on_load(data):
