@@ -95,7 +95,7 @@ def check_fits(scene, size, quality, budget: int | None = None) -> int:
 
 
 def check_spec_fits(spec: dict) -> int:
-    """``check_fits`` for a reference render spec of ``experiments.cache`` (a study's)."""
+    """``check_fits`` for a reference render spec of ``experiments.runs.cache`` (a study's)."""
     from scene.loading import scene_from_dict
 
     scene = scene_from_dict(spec["scene"], spec.get("label", spec["key"]))

@@ -29,11 +29,11 @@ from scene.model import Scene
 from scene.renderable import check_renderable
 from scene.tomlfile import read_toml
 
-SCENES_DIR = Path(__file__).resolve().parent.parent / "experiments" / "scenes"
+SCENES_DIR = Path(__file__).resolve().parent / "scenes"
 
 
 def shipped_scenes() -> dict[str, Path]:
-    """Name -> path of every scene shipped in ``experiments/scenes``."""
+    """Name -> path of every scene shipped in ``scene/scenes``."""
     return {p.stem: p for p in sorted(SCENES_DIR.glob("*.toml"))}
 
 

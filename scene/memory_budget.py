@@ -1,7 +1,7 @@
 """How much memory a render may plan to use: a fraction of what the machine has available
 (``MemAvailable`` of ``/proc/meminfo``), or a number of MiB set in an environment variable.
 
-The real-time texture estimate (``experiments.texture_memory``) and the reference's estimate
+The real-time texture estimate (``realtime.texture_memory``) and the reference's estimate
 (``reference.memory``) both ask here, each with its own variable, fraction and error class,
 and both refuse through ``within_budget``.
 

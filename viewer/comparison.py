@@ -1,13 +1,13 @@
 """The video's closing segment: real-time | reference | error map, with the running scores.
 
-A few water times (``reference_times``: the scene's own time and every ``SPACING_S`` after it)
-are rendered by the physically based reference at ``preview`` quality, seed 0, from the scene's
-own camera, at the panel's size (a third of the video's width, half its height). Each goes
-through the study's render cache (``experiments.cache``: the same content-hashed key, so a
-second run, or a study that made the same render, renders nothing). The real-time side is the
-``LiveView``'s buffers at the same time and camera (the report's ``seed`` techniques). Every
-effect is scored as the study scores it (``experiments.effects.compare``, each effect's primary
-metric), and the frame lists each score with its running mean over the times shown so far.
+A few water times (``reference_times``: the scene's own time and every ``SPACING_S`` after it) are
+rendered by the physically based reference at ``preview`` quality, seed 0, from the scene's own
+camera, at the panel's size (a third of the video's width, half its height). Each goes through the
+study's render cache (``experiments.runs.cache``: the same content-hashed key, so a second run, or
+a study that made the same render, renders nothing). The real-time side is the ``LiveView``'s
+buffers at the same time and camera (the report's ``seed`` techniques). Every effect is scored as
+the study scores it (``experiments.measure.effects.compare``, each effect's primary metric), and
+the frame lists each score with its running mean over the times shown so far.
 
 The error map is the per-pixel mean over channels of |tone-mapped real-time - tone-mapped
 reference| (the values the LDR metrics see), coloured with magma from 0 to ``ERROR_SCALE``.
@@ -27,7 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
-from experiments.effects import EFFECTS, buffers_needed, compare, load_buffers
+from experiments.measure.effects import EFFECTS, buffers_needed, compare, load_buffers
 from scene.images import tonemap
 from scene.loading import with_overrides
 from viewer.text import draw_lines, font_size_for
@@ -60,7 +60,7 @@ def reference_times(scene, count: int) -> list[float]:
 
 
 def reference_spec(scene, time: float, size):
-    from experiments.cache import render_spec
+    from experiments.runs.cache import render_spec
 
     at_time = with_overrides(scene, {"water.time": time}, source="video")
     return render_spec("reference", at_time, tuple(size), {"quality": QUALITY, "seed": SEED})
@@ -70,7 +70,7 @@ def prepare_references(scene, times, size, cache_dir, on_start=None,
                        on_finish=None) -> list[ReferenceFrame]:
     """The reference render of each time, from the cache or rendered into it;
     ``on_start(label)`` / ``on_finish(label)`` report each one (a progress bar)."""
-    from experiments.cache import execute_render, is_cached, render_dir
+    from experiments.runs.cache import execute_render, is_cached, render_dir
 
     frames = []
     for time in times:

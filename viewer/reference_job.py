@@ -1,16 +1,16 @@
 """Reference on demand: the physically based render of the viewer's current frame in a
 background process, and the side-by-side comparison once it is there.
 
-``ReferenceJob(scene, size, quality)`` starts ``reference.render_reference`` (or another
-renderer with the same signature, named ``"module:function"``, for tests) in a ``spawn``
-process writing a temporary render directory, so that the window keeps drawing. ``poll()``
-never blocks: ``"running"``, ``"done"`` (``result_dir`` holds the buffers) or ``"failed"``
-(``error`` is one line). ``scores(realtime_buffers)`` gives, per effect of
-``experiments.effects``, its primary metric between the real-time buffers of the frame the job
-was started on and the reference (``experiments.effects.compare``, the study's masks).
-``side_by_side(realtime_rgb, reference_final)`` is real-time | reference | error, the error
-being the mean |difference| of the tone-mapped images in the magma colour map, scaled to its
-own maximum (as the study's crops figure scales it).
+``ReferenceJob(scene, size, quality)`` starts ``reference.render_reference`` (or another renderer
+with the same signature, named ``"module:function"``, for tests) in a ``spawn`` process writing a
+temporary render directory, so that the window keeps drawing. ``poll()`` never blocks:
+``"running"``, ``"done"`` (``result_dir`` holds the buffers) or ``"failed"`` (``error`` is one
+line). ``scores(realtime_buffers)`` gives, per effect of ``experiments.measure.effects``, its
+primary metric between the real-time buffers of the frame the job was started on and the reference
+(``experiments.measure.effects.compare``, the study's masks). ``side_by_side(realtime_rgb,
+reference_final)`` is real-time | reference | error, the error being the mean |difference| of the
+tone-mapped images in the magma colour map, scaled to its own maximum (as the study's crops figure
+scales it).
 
 Example::
 
@@ -98,13 +98,13 @@ class ReferenceJob:
         return f"reference {name} {w}x{h}: done in {self.seconds():.1f} s"
 
     def reference_buffers(self, stems) -> dict[str, np.ndarray]:
-        from experiments.effects import load_buffers
+        from experiments.measure.effects import load_buffers
 
         return load_buffers(self.result_dir, stems)
 
     def scores(self, realtime_buffers: dict[str, np.ndarray]) -> dict[str, tuple[str, float]]:
         """Effect -> (primary metric, score) of the real-time frame against the reference."""
-        from experiments.effects import EFFECTS, buffers_needed, compare
+        from experiments.measure.effects import EFFECTS, buffers_needed, compare
 
         result = {}
         for name, effect in EFFECTS.items():

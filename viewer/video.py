@@ -8,7 +8,7 @@ k / fps``. The camera turns slowly about the scene camera's look-at along each s
 it does, the step). The closing comparison (``viewer.comparison``) renders its reference frames
 first, through the study's render cache, so that a Mitsuba problem shows before any frame is
 made and a second run renders no reference at all. A rich progress bar counts the frames and
-the reference renders (``experiments.progress``).
+the reference renders (``experiments.runs.progress``).
 
 Sizes are pixels (width, height), both even; ``fps`` frames per second; ``seconds`` the
 video's length, split among the chosen segments by their shares (at least one frame each).
@@ -191,7 +191,7 @@ def comparison_frames(ctx, scene, segment, count: int, references, video_size):
 
 def make_video(scene, out, options: VideoOptions = VideoOptions()) -> VideoSummary:
     """Render ``options.segments`` of ``scene`` into the MP4 ``out``; returns the summary."""
-    from experiments.progress import StudyProgress
+    from experiments.runs.progress import StudyProgress
     from realtime.context import get_context
     from viewer.comparison import panel_size, prepare_references, reference_times
     from viewer.encode import VideoWriter, check_video_size

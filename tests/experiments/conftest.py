@@ -5,8 +5,8 @@ from __future__ import annotations
 import pytest
 from study_fixtures import STUDY, VARIANTS, fill_cache, synthetic_buffers, write_render_dir
 
-from experiments.plan import make_plan
-from experiments.study import study_from_dict
+from experiments.study.plan import make_plan
+from experiments.study.study_file import study_from_dict
 
 
 @pytest.fixture

@@ -2,11 +2,11 @@
 log file) and fail for the renders a test chooses, so that a test can count how often each
 item was rendered across worker processes and what a failed render leaves behind.
 
-``synthetic_execute_render`` is ``experiments.cache.execute_render`` (the real cache, its
+``synthetic_execute_render`` is ``experiments.runs.cache.execute_render`` (the real cache, its
 render claims and its error handling) with both renderers swapped for these ones for the
 duration of the call. Bound with ``functools.partial`` it pickles, so it runs the same in this
 process (``--workers 0``), in a spawned local worker and on a dask worker: a test puts it in
-place of ``experiments.executors.execute_render``. Used by test_dask_concurrency.py and
+place of ``experiments.runs.executors.execute_render``. Used by test_dask_concurrency.py and
 test_study_failures.py.
 
 Example::
@@ -63,10 +63,10 @@ def counting_renderer(renderer: str, log: str, seconds: float, fail=(), interrup
 
 def synthetic_execute_render(spec: dict, cache_dir: str, threads: int | None = None, *,
                              log: str, fail=(), interrupt=(), seconds: float = 0.0) -> dict:
-    """``experiments.cache.execute_render`` with the counting renderers in place."""
+    """``experiments.runs.cache.execute_render`` with the counting renderers in place."""
     import realtime
     import reference
-    from experiments import cache
+    from experiments.runs import cache
 
     saved = realtime.render_realtime, reference.render_reference
     realtime.render_realtime = counting_renderer("realtime", log, seconds, fail, interrupt)

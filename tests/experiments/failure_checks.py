@@ -15,7 +15,7 @@ import pandas as pd
 from counting_renderers import FAILURE, read_log
 from study_fixtures import STUDY
 
-from experiments.failures import CSV, CSV_COLUMNS, record_path
+from experiments.runs.failures import CSV, CSV_COLUMNS, record_path
 from realtime.variants import effect_variants
 from scene.loading import load_scene
 

@@ -62,7 +62,7 @@ def _prepare():
         importlib.import_module(name)
     import realtime
     import reference
-    from experiments import cache
+    from experiments.runs import cache
 
     realtime.render_realtime = _fake("realtime")
     reference.render_reference = _fake("reference")
@@ -70,7 +70,7 @@ def _prepare():
 
 
 def _study(study: str, out: str, figures: bool) -> int:
-    from experiments.cli import main
+    from waterbench.cli import main
 
     code = main(["study", "run", study, "--out", out, "--workers", "0", "--no-progress"])
     if code == 0 and figures:
@@ -92,7 +92,7 @@ def _child(study: str, out: str, figures: bool) -> None:
 
 if __name__ == "__main__":
     _prepare()
-    from experiments.cli import main  # noqa: F401  (imported before the first fork)
+    from waterbench.cli import main  # noqa: F401  (imported before the first fork)
 
     for line in sys.stdin:
         study, out, LOG, figures = json.loads(line)

@@ -4,14 +4,14 @@ from __future__ import annotations
 
 import pandas as pd
 
-from experiments.flags import worse_than_seed
-from experiments.metrics import METRICS, resolved
-from experiments.results import COLUMNS
+from experiments.measure.flags import worse_than_seed
+from experiments.measure.metrics import METRICS, resolved
+from experiments.study.results import COLUMNS
 
 
 def result_row(scene="pool", effect="fresnel", variant="seed", metric="mae", score=0.1,
                noise_floor=0.01, parameter="", value="") -> dict:
-    """One results row with every column of ``experiments.results.COLUMNS``."""
+    """One results row with every column of ``experiments.study.results.COLUMNS``."""
     return {
         "study": "synthetic", "scene": scene, "effect": effect, "variant": variant,
         "parameter": parameter, "value": value, "metric": metric, "score": float(score),
@@ -24,7 +24,7 @@ def result_row(scene="pool", effect="fresnel", variant="seed", metric="mae", sco
 
 
 def results_table(rows: list[dict]) -> pd.DataFrame:
-    """A results table as ``experiments.results.write_results`` makes it (flags included)."""
+    """A results table as ``experiments.study.results.write_results`` makes it (flags included)."""
     table = pd.DataFrame(rows, columns=list(COLUMNS))
     table["worse_than_seed"] = worse_than_seed(table)
     return table

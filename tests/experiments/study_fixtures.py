@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from experiments.cache import render_dir
+from experiments.runs.cache import render_dir
 from scene.images import write_exr, write_json, write_png
 
 H, W = 40, 48

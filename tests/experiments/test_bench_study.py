@@ -8,9 +8,9 @@ import re
 import tomli_w
 from study_fixtures import STUDY, VARIANTS, fill_cache
 
-from experiments.cli import main
-from experiments.plan import make_plan
-from experiments.study import study_from_dict
+from experiments.study.plan import make_plan
+from experiments.study.study_file import study_from_dict
+from waterbench.cli import main
 
 
 def test_bench_study_times_cached_passes(tmp_path, capfd):

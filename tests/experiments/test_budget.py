@@ -4,10 +4,10 @@ renders, the rows, resume, and the table and figure."""
 import pytest
 from study_fixtures import STUDY, fill_cache
 
-from experiments import budget, runner
-from experiments.figures import make_figures
-from experiments.plan import make_plan
-from experiments.study import StudyError, load_study, study_from_dict
+from experiments.report.figures import make_figures
+from experiments.study import budget, runner
+from experiments.study.plan import make_plan
+from experiments.study.study_file import StudyError, load_study, study_from_dict
 from realtime.presets import PRESETS
 from realtime.variants import effect_variants
 

@@ -3,9 +3,15 @@
 import numpy as np
 import pytest
 
-from experiments import composite_twin as twin
-from experiments.effects import EFFECTS, compare
-from experiments.oracle import TERMS, both_water, improvement, oracle_composite, replace_terms
+from experiments.measure import composite_twin as twin
+from experiments.measure.effects import EFFECTS, compare
+from experiments.measure.oracle import (
+    TERMS,
+    both_water,
+    improvement,
+    oracle_composite,
+    replace_terms,
+)
 
 H, W = 24, 32
 WATER_COLOUR = (0.02, 0.08, 0.1)

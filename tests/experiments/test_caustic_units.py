@@ -13,12 +13,12 @@ import numpy as np
 import pytest
 import tomli_w
 
-from experiments.cli import main
-from experiments.results import read_results
+from experiments.study.results import read_results
 from scene.images import read_exr
 from tests.calm_water import REALTIME_E_OVER_E_SUN as REALTIME_CLOSED_FORM
 from tests.calm_water import REFERENCE_E_OVER_E_SUN as REFERENCE_CLOSED_FORM
 from tests.calm_water import calm_clear_data
+from waterbench.cli import main
 
 pytestmark = [pytest.mark.gl, pytest.mark.mitsuba, pytest.mark.slow]
 

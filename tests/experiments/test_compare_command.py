@@ -6,8 +6,8 @@ import json
 import numpy as np
 import pytest
 
-from experiments.cli import main
 from scene.images import write_exr
+from waterbench.cli import main
 
 H, W = 24, 32
 

@@ -5,7 +5,7 @@ fails with its name until it has a twin)."""
 import numpy as np
 import pytest
 
-from experiments import composite_twin as twin
+from experiments.measure import composite_twin as twin
 from scene.loading import load_scene
 
 pytestmark = pytest.mark.gl
@@ -25,10 +25,10 @@ def test_twin_equals_the_final_pass(gl, absorption, composite):
 
     assert absorption in twin.APPLY_MURK, (
         f"absorption variant {absorption!r} has no numpy twin: add its apply_murk to "
-        "APPLY_MURK in experiments/composite_twin.py")
+        "APPLY_MURK in experiments/measure/composite_twin.py")
     assert composite in twin.COMPOSE_WATER, (
         f"composite variant {composite!r} has no numpy twin: add its compose_water to "
-        "COMPOSE_WATER in experiments/composite_twin.py")
+        "COMPOSE_WATER in experiments/measure/composite_twin.py")
     scene = load_scene("pool")
     buffers, _ = render_buffers(scene, size=SIZE, geometry="grid",
                                 variants={"absorption": absorption, "composite": composite})

@@ -21,10 +21,10 @@ from counting_renderers import read_log, synthetic_execute_render
 from failure_checks import FAILING_STUDY, KNOWN, check_failed_run, failing_names
 from study_fixtures import STUDY, VARIANTS
 
-from experiments import executors
-from experiments.plan import make_plan
-from experiments.runner import run_study
-from experiments.study import study_from_dict
+from experiments.runs import executors
+from experiments.study.plan import make_plan
+from experiments.study.runner import run_study
+from experiments.study.study_file import study_from_dict
 
 KEYS = ["scene", "effect", "variant", "parameter", "value", "metric"]
 

@@ -26,7 +26,7 @@ import pytest
 import tomli_w
 from study_fixtures import STUDY
 
-from experiments.cache import damage
+from experiments.runs.cache import damage
 
 DRIVER = Path(__file__).resolve().parent / "kill_driver.py"
 ROOT = Path(__file__).resolve().parent.parent.parent

@@ -10,15 +10,15 @@ import time
 import pytest
 from study_fixtures import STUDY, VARIANTS
 
-from experiments import cache, lock
-from experiments.cli import main
-from experiments.overrides import apply_sets, parse_sets
-from experiments.plan import make_plan
-from experiments.runner import run_study
-from experiments.study import study_from_dict
-from experiments.texture_memory import TextureMemoryError, check_fits
+from experiments.runs import cache, lock
+from experiments.study.plan import make_plan
+from experiments.study.runner import run_study
+from experiments.study.study_file import study_from_dict
+from realtime.texture_memory import TextureMemoryError, check_fits
 from scene.errors import SceneError, UserError
 from scene.loading import load_scene, with_overrides
+from waterbench.cli import main
+from waterbench.overrides import apply_sets, parse_sets
 
 
 def _study():

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from experiments.effects import EFFECTS, MissingBufferError, compare, compare_dirs
+from experiments.measure.effects import EFFECTS, MissingBufferError, compare, compare_dirs
 
 CONTRACT_BUFFERS = {"final", "water_mask", "reflection", "refraction", "fresnel", "absorption",
                     "caustics", "caustic_mask", "shadows", "solid_mask", "position", "normal"}

@@ -10,14 +10,14 @@ import shutil
 
 import pytest
 
-from experiments import thresholds as th
-from experiments.cache import render_dir
-from experiments.cli import main
-from experiments.effects import EFFECTS
-from experiments.plan import make_plan
-from experiments.results import read_results
-from experiments.runner import known_variants, run_study
-from experiments.study import load_study, study_from_dict
+from experiments.measure import thresholds as th
+from experiments.measure.effects import EFFECTS
+from experiments.runs.cache import render_dir
+from experiments.study.plan import make_plan
+from experiments.study.results import read_results
+from experiments.study.runner import known_variants, run_study
+from experiments.study.study_file import load_study, study_from_dict
+from waterbench.cli import main
 
 pytestmark = [pytest.mark.gl, pytest.mark.mitsuba, pytest.mark.slow]
 
@@ -112,8 +112,8 @@ def test_error_budget_of_the_smoke_scene(smoke, tmp_path):
     With all four reference terms the seed's composite gains SSIM; FLIP and CIEDE2000 need not
     fall, since the composite formula itself lacks the 1/eta^2 of the transmitted radiance.
     The twin's own seed equals the real-time final image; a re-run reuses the rows."""
-    from experiments import budget
-    from experiments.figures import make_figures
+    from experiments.report.figures import make_figures
+    from experiments.study import budget
 
     smoke_study = load_study("smoke")
     data = {"name": "budget", "scenes": list(smoke_study.scenes), "effects": ["composite"],

@@ -1,5 +1,5 @@
 """``study run`` says, before it renders, how many renders are missing and how long they take,
-estimated from the wall times of the renders already in the cache (``experiments.estimate``);
+estimated from the wall times of the renders already in the cache (``experiments.runs.estimate``);
 ``--dry-run`` says only that."""
 
 from __future__ import annotations
@@ -10,13 +10,13 @@ import shutil
 import tomli_w
 from study_fixtures import STUDY, VARIANTS
 
-from experiments import estimate, render_cost
-from experiments.cache import render_dir
-from experiments.cli import main
-from experiments.render_cost import STAGE_WORK
-from experiments.runner import run_study
+from experiments.runs import estimate, render_cost
+from experiments.runs.cache import render_dir
+from experiments.runs.render_cost import STAGE_WORK
+from experiments.study.runner import run_study
 from reference.quality import preset
 from scene.images import write_json
+from waterbench.cli import main
 
 
 def _drop(plan, cache_dir, renderer, count):

@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from experiments.cache import RenderFailed, execute_render, render_dir, render_spec
-from experiments.executors import ExecutorError, run_renders
+from experiments.runs.cache import RenderFailed, execute_render, render_dir, render_spec
+from experiments.runs.executors import ExecutorError, run_renders
 from scene.images import read_exr
 from scene.loading import load_scene
 

@@ -14,14 +14,14 @@ import tomli_w
 from counting_renderers import FAILURE, read_log, synthetic_execute_render
 from failure_checks import FAILING_STUDY, KNOWN, check_failed_run, failing_keys, failing_names
 
-from experiments import executors, failures
-from experiments.cache import RenderFailed, render_spec
-from experiments.cli import main
-from experiments.plan import make_plan
-from experiments.results import read_results
-from experiments.runner import run_study
-from experiments.study import study_from_dict
+from experiments.runs import executors, failures
+from experiments.runs.cache import RenderFailed, render_spec
+from experiments.study.plan import make_plan
+from experiments.study.results import read_results
+from experiments.study.runner import run_study
+from experiments.study.study_file import study_from_dict
 from scene.loading import load_scene
+from waterbench.cli import main
 
 
 def _use(monkeypatch, log, fail=(), interrupt=()):
@@ -50,7 +50,8 @@ def _text(out, name):
 def _tables(out) -> dict[str, str]:
     """The summary, paper and budget tables (Markdown) of ``out``, as ``study figures``
     makes them, without drawing the figures."""
-    from experiments import budget, budget_figures, paper_table, tables
+    from experiments.report import budget_figures, paper_table, tables
+    from experiments.study import budget
 
     found = failures.study_failures(out)
     missing = failures.missing_cells(found)
@@ -68,7 +69,7 @@ def test_study_run_exits_1_with_a_summary_and_the_next_run_retries(tmp_path, mon
     plan = make_plan(_study(), KNOWN)
     keys = failing_keys(plan)
     out, log = tmp_path / "out", tmp_path / "renders.log"
-    monkeypatch.setattr("experiments.runner.known_variants", lambda: KNOWN)
+    monkeypatch.setattr("experiments.study.runner.known_variants", lambda: KNOWN)
     _use(monkeypatch, log, failing_names(plan))
     run = ["study", "run", str(study_file), "--out", str(out), "--workers", "0",
            "--no-progress"]
@@ -222,7 +223,7 @@ def test_an_unexpected_error_keeps_its_type_and_traceback(tmp_path):
 
 
 def test_progress_counts_a_failure_and_what_it_left_out():
-    from experiments.progress import StudyProgress
+    from experiments.runs.progress import StudyProgress
 
     with StudyProgress(5, enabled=False) as progress:
         progress.start("realtime pool")

@@ -7,10 +7,10 @@ import json
 
 from study_fixtures import STUDY, VARIANTS, fill_cache
 
-from experiments.cli import main
-from experiments.plan import make_plan
-from experiments.runner import run_study
-from experiments.study import study_from_dict
+from experiments.study.plan import make_plan
+from experiments.study.runner import run_study
+from experiments.study.study_file import study_from_dict
+from waterbench.cli import main
 
 
 def _figures(out, capsys):

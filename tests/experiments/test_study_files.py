@@ -5,9 +5,9 @@ import sys
 
 import pytest
 
-from experiments.cli import main
-from experiments.study import StudyError, load_study, shipped_studies
+from experiments.study.study_file import StudyError, load_study, shipped_studies
 from scene.loading import shipped_scenes
+from waterbench.cli import main
 
 VARIANTS = {"geometry": ["seed", "normal_map"], "fresnel": ["seed", "exact", "schlick"],
             "reflection": ["seed"]}
@@ -75,7 +75,7 @@ def test_cli_bad_study_exits_2_with_one_line(tmp_path, capsys):
 
 
 def test_cli_lists_the_study_commands():
-    result = subprocess.run([sys.executable, "-m", "experiments.cli", "study", "--help"],
+    result = subprocess.run([sys.executable, "-m", "waterbench.cli", "study", "--help"],
                             capture_output=True, text=True, timeout=60)
     assert result.returncode == 0
     for command in ("run", "figures", "bless", "check"):
@@ -83,7 +83,7 @@ def test_cli_lists_the_study_commands():
 
 
 def test_a_preset_is_measured_on_every_effect_with_its_own_render(tmp_path):
-    from experiments.plan import make_plan
+    from experiments.study.plan import make_plan
     from realtime.presets import PRESETS
 
     path = write(tmp_path, 'scenes = ["pool"]\nsize = [32, 32]\npresets = ["best"]\n')

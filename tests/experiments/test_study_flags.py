@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from results_fixtures import result_row, results_table
 
-from experiments.flags import WORSE_MARK, error_scale, flag_lines, is_worse, worse_than_seed
+from experiments.measure.flags import WORSE_MARK, error_scale, flag_lines, is_worse, worse_than_seed
 
 
 @pytest.mark.parametrize("metric, score, seed, floor, worse", [
@@ -70,12 +70,12 @@ def test_flag_lines_name_each_flagged_variant_once():
 def test_study_run_prints_the_flagged_variants_and_results_carry_the_column(tmp_path, capsys):
     from study_fixtures import synthetic_buffers, write_render_dir
 
-    from experiments.cache import render_dir
-    from experiments.cli import main
-    from experiments.plan import make_plan
-    from experiments.results import read_results
-    from experiments.runner import known_variants
-    from experiments.study import load_study
+    from experiments.runs.cache import render_dir
+    from experiments.study.plan import make_plan
+    from experiments.study.results import read_results
+    from experiments.study.runner import known_variants
+    from experiments.study.study_file import load_study
+    from waterbench.cli import main
 
     path = tmp_path / "flags.toml"
     path.write_text('name = "flags"\nscenes = ["pool"]\neffects = ["fresnel"]\n'

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from skimage.metrics import structural_similarity
 
-from experiments import metrics as m
+from experiments.measure import metrics as m
 from scene.images import tonemap
 
 RNG = np.random.default_rng(7)

@@ -7,15 +7,15 @@ import pandas as pd
 import pytest
 from study_fixtures import STUDY, VARIANTS, fill_cache
 
-from experiments import runner
-from experiments import thresholds as th
-from experiments.cli import main
-from experiments.figures import crop_box
-from experiments.plan import make_plan
-from experiments.results import read_results
-from experiments.study import study_from_dict
-from experiments.sweep_figures import sweep_values
-from experiments.tables import format_score, summary_table, to_latex, to_markdown
+from experiments.measure import thresholds as th
+from experiments.report.figures import crop_box
+from experiments.report.sweep_figures import sweep_values
+from experiments.report.tables import format_score, summary_table, to_latex, to_markdown
+from experiments.study import runner
+from experiments.study.plan import make_plan
+from experiments.study.results import read_results
+from experiments.study.study_file import study_from_dict
+from waterbench.cli import main
 
 
 @pytest.fixture(scope="module")

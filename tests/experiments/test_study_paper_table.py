@@ -3,14 +3,14 @@ metric with its noise floor) and the worse-than-seed mark in both tables."""
 
 from results_fixtures import result_row, results_table
 
-from experiments.paper_table import (
+from experiments.report.paper_table import (
     SEED_LABEL,
     caption,
     paper_cells,
     to_paper_latex,
     to_paper_markdown,
 )
-from experiments.tables import summary_table, to_latex, to_markdown
+from experiments.report.tables import summary_table, to_latex, to_markdown
 
 
 def baseline_table():

@@ -7,12 +7,12 @@ import pandas as pd
 import pytest
 from study_fixtures import STUDY, VARIANTS, fill_cache
 
-from experiments import runner
-from experiments.cache import PARTIAL, clean_partials, code_version, render_dir, render_spec
-from experiments.effects import EFFECTS, compare_dirs
-from experiments.plan import make_plan
-from experiments.results import COLUMNS, read_results
-from experiments.study import study_from_dict
+from experiments.measure.effects import EFFECTS, compare_dirs
+from experiments.runs.cache import PARTIAL, clean_partials, code_version, render_dir, render_spec
+from experiments.study import runner
+from experiments.study.plan import make_plan
+from experiments.study.results import COLUMNS, read_results
+from experiments.study.study_file import study_from_dict
 from scene.loading import load_scene, with_overrides
 
 
@@ -142,7 +142,7 @@ def test_a_sweep_value_equal_to_the_baseline_keeps_both_rows(tmp_path):
 
 
 def test_progress_shows_what_runs_and_what_is_left(capsys):
-    from experiments.progress import StudyProgress
+    from experiments.runs.progress import StudyProgress
 
     with StudyProgress(3) as progress:
         progress.start("reference pool seed 0")

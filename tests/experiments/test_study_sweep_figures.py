@@ -5,9 +5,9 @@ import numpy as np
 import pytest
 from results_fixtures import result_row, results_table
 
-from experiments import results
-from experiments.figures import make_figures
-from experiments.sweep_figures import axis_scale, error_scale, panels, sweep_figure
+from experiments.report.figures import make_figures
+from experiments.report.sweep_figures import axis_scale, error_scale, panels, sweep_figure
+from experiments.study import results
 from scene.images import write_json
 
 BIASES = ["0", "0.002", "0.02"]

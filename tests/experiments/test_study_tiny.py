@@ -12,10 +12,10 @@ import numpy as np
 import pytest
 import tomli_w
 
-from experiments.cli import main
-from experiments.effects import EFFECTS
-from experiments.results import read_results
+from experiments.measure.effects import EFFECTS
+from experiments.study.results import read_results
 from scene.images import read_exr, read_json
+from waterbench.cli import main
 
 pytestmark = [pytest.mark.gl, pytest.mark.mitsuba]
 

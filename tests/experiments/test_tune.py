@@ -9,16 +9,16 @@ reference at 64x64 serves every test (a shared render cache).
 import pytest
 import tomli_w
 
-import experiments.tune as tune_module
-from experiments.cli import main
-from experiments.plan import make_plan
-from experiments.runner import known_variants, run_study
-from experiments.study import study_from_dict
-from experiments.tune import tune_knobs
-from experiments.tune_study import cached_tune, reference_buffers, reference_spec
+import experiments.study.tuner as tune_module
+from experiments.study.plan import make_plan
+from experiments.study.runner import known_variants, run_study
+from experiments.study.study_file import study_from_dict
+from experiments.study.tuner import tune_knobs
+from experiments.study.tuning import cached_tune, reference_buffers, reference_spec
 from scene.images import read_json
 from scene.loading import dump_toml, load_scene, scene_from_dict
 from tests.calm_water import calm_clear_data
+from waterbench.cli import main
 
 pytestmark = [pytest.mark.gl, pytest.mark.mitsuba, pytest.mark.slow]
 SIZE = 64

@@ -4,9 +4,7 @@ import dataclasses
 
 import pytest
 
-from experiments.cli import main
-from experiments.study import StudyError, study_from_dict
-from experiments.tuning_knobs import (
+from experiments.study.knobs import (
     KNOBS,
     TUNABLE_EFFECTS,
     KnobError,
@@ -14,8 +12,10 @@ from experiments.tuning_knobs import (
     knobs_of,
     search_box,
 )
+from experiments.study.study_file import StudyError, study_from_dict
 from scene.loading import load_scene, shipped_scenes
 from scene.model import Realtime
+from waterbench.cli import main
 
 
 def test_every_knob_is_a_declared_realtime_field_of_one_effect():

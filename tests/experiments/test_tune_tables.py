@@ -3,7 +3,7 @@ knobs were fitted."""
 
 from results_fixtures import result_row, results_table
 
-from experiments.tables import summary_table, to_latex, to_markdown
+from experiments.report.tables import summary_table, to_latex, to_markdown
 
 ENTRY = {"effect": "shadows", "metric": "mae", "knobs_default": {"shadow_bias": 0.002},
          "knobs_tuned": {"shadow_bias": 0.01}, "score_default": 0.004, "score_tuned": 0.001,

@@ -43,9 +43,9 @@ def pristine_dirs(tmp_path_factory):
 
 @pytest.fixture(scope="session")
 def study_folder(tmp_path_factory):
-    from experiments.plan import make_plan
-    from experiments.runner import run_study
-    from experiments.study import study_from_dict
+    from experiments.study.plan import make_plan
+    from experiments.study.runner import run_study
+    from experiments.study.study_file import study_from_dict
 
     out = tmp_path_factory.mktemp("study") / "out"
     small = {**STUDY, "effects": ["fresnel", "shadows"], "variants": {}, "sweeps": []}

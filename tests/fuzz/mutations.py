@@ -66,8 +66,8 @@ def _insert_line(text: bytes, n: int, line: bytes) -> bytes:
 
 
 def run_cli(argv) -> tuple[int, str, str]:
-    """``experiments.cli.main(argv)`` with stdout and stderr captured."""
-    from experiments.cli import main
+    """``waterbench.cli.main(argv)`` with stdout and stderr captured."""
+    from waterbench.cli import main
 
     out, err = io.StringIO(), io.StringIO()
     with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):

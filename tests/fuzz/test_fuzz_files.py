@@ -1,4 +1,4 @@
-"""Damaged scene, study and threshold files through the command line (``experiments.cli.main``
+"""Damaged scene, study and threshold files through the command line (``waterbench.cli.main``
 in this process): exit 0 (still valid) or exit 2 with one line naming the file and the key;
 never a traceback, a hang or a NaN in what was accepted.
 
@@ -23,14 +23,14 @@ import pytest
 from hypothesis import given
 from mutations import assert_clean_failure, mutated, run_cli
 
-from experiments.thresholds import THRESHOLDS_PATH, load_thresholds
+from experiments.measure.thresholds import THRESHOLDS_PATH, load_thresholds
 from scene.loading import load_scene, shipped_scenes, to_dict
 from tests.fuzz.tally import FUZZ_TALLY
 
 pytestmark = pytest.mark.generated
 
 POOL = shipped_scenes()["pool"].read_bytes()
-SMOKE = (Path("experiments/studies/smoke.toml")).read_bytes()
+SMOKE = (Path("experiments/study/studies/smoke.toml")).read_bytes()
 THRESHOLDS = THRESHOLDS_PATH.read_bytes()
 ESTIMATE = re.compile(r"^study \S+: \d+ of \d+ renders missing", re.M)
 

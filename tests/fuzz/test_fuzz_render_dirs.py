@@ -1,5 +1,5 @@
 """Damaged render directories given to ``compare``, and damaged study folders given to
-``study check`` and ``study figures``, through the command line (``experiments.cli.main`` in
+``study check`` and ``study figures``, through the command line (``waterbench.cli.main`` in
 this process): exit 2 and one line naming the file (and the channel or key where one is
 wrong); never a traceback or a NaN score.
 
@@ -29,7 +29,7 @@ from hypothesis import strategies as st
 from mutations import assert_clean_failure, run_cli
 from study_fixtures import synthetic_buffers
 
-from experiments.effects import EFFECTS
+from experiments.measure.effects import EFFECTS
 from tests.fuzz.tally import FUZZ_TALLY
 
 pytestmark = pytest.mark.generated
@@ -159,7 +159,7 @@ FOLDER_FILES = ["results.parquet", "study.json", "a render buffer"]
 
 def _first_crop_buffer(out: Path) -> Path:
     """A buffer the figures read first: the first effect's buffer in the seed baseline's
-    real-time render (``experiments.figures.crops_figure``)."""
+    real-time render (``experiments.report.figures.crops_figure``)."""
     table = pd.read_parquet(out / "results.parquet")
     effect = next(e for e in EFFECTS if e in set(table.effect))
     row = table[(table.effect == effect) & (table.variant == "seed")

@@ -3,11 +3,11 @@
 
 import pytest
 
-from experiments.cli import main
 from realtime.errors import VariantError
 from realtime.presets import PRESETS, resolve_preset
 from realtime.variants import EFFECTS, effect_variants
 from scene.images import read_json
+from waterbench.cli import main
 
 
 def test_every_preset_names_a_shipped_variant_of_every_effect():

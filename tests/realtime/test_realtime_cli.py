@@ -11,8 +11,8 @@ from pathlib import Path
 
 import pytest
 
-from experiments.cli import main
 from scene.images import read_exr, read_json
+from waterbench.cli import main
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -62,7 +62,7 @@ def test_missing_gl_context_exits_2_with_the_fix(tmp_path):
     env = dict(os.environ, __EGL_VENDOR_LIBRARY_FILENAMES=str(tmp_path / "none.json"),
                EGL_PLATFORM="surfaceless")
     result = subprocess.run(
-        [sys.executable, "-m", "experiments.cli", "render", "realtime", "--scene", "flat",
+        [sys.executable, "-m", "waterbench.cli", "render", "realtime", "--scene", "flat",
          "--out", str(tmp_path / "x"), "--size", "16x16"],
         capture_output=True, text=True, cwd=ROOT, env=env, timeout=120)
     assert result.returncode == 2, result.stderr

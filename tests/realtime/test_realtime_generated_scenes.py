@@ -22,9 +22,9 @@ import tomli_w
 from hypothesis import given, note, settings
 from hypothesis import strategies as st
 
-from experiments.texture_memory import check_fits
 from realtime.gpu_scene import MAX_WAVES
 from realtime.render import GEOMETRIES
+from realtime.texture_memory import check_fits
 from realtime.variants import effect_variants
 from scene.errors import SceneError
 from tests.scene_features import assert_finite_render, per_profile, refusal_outcome, tally

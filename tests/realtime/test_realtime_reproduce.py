@@ -6,9 +6,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from experiments.cli import main
 from scene.images import read_exr, read_json
 from scene.loading import load_scene, to_dict, with_overrides
+from waterbench.cli import main
 
 
 @pytest.mark.gl

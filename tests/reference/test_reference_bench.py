@@ -8,7 +8,7 @@ import re
 
 import pytest
 
-from experiments.cli import main
+from waterbench.cli import main
 
 pytestmark = pytest.mark.mitsuba
 
@@ -37,8 +37,8 @@ def test_the_mean_radiance_is_summed_in_double_precision(tmp_path):
     # 512^2 pixels near 0.49 with little noise, where a float32 mean drifts by nearly 1e-3
     import numpy as np
 
-    from experiments.commands_reference import seed_to_seed_line
     from scene.images import write_exr
+    from waterbench.commands_reference import seed_to_seed_line
 
     rng = np.random.default_rng(3)
     images = []

@@ -14,7 +14,7 @@ from reference.errors import LLVMError, VariantError
 from reference.variant import choose_libllvm, choose_variant, llvm_major
 
 ROOT = Path(__file__).resolve().parents[2]
-WATERBENCH = [sys.executable, "-m", "experiments.cli"]
+WATERBENCH = [sys.executable, "-m", "waterbench.cli"]
 
 
 def touch(tmp_path, name):
@@ -98,8 +98,8 @@ def test_bad_scene_exits_2_with_one_line(tmp_path):
 
 @pytest.mark.mitsuba
 def test_nan_in_an_output_exits_2_with_one_line(tmp_path, monkeypatch, capsys):
-    from experiments.cli import main
     from reference import render
+    from waterbench.cli import main
 
     real_view = render.view_halves
 

@@ -5,11 +5,11 @@ from __future__ import annotations
 
 import pytest
 
-from experiments.cli import main
 from reference.memory import ReferenceMemoryError, budget_bytes, check_fits, estimate
 from reference.mitsuba_scene import half_samples
 from reference.quality import preset
 from scene.loading import load_scene
+from waterbench.cli import main
 
 
 def test_the_estimate_grows_with_what_the_render_holds():

@@ -3,13 +3,13 @@
 import subprocess
 import sys
 
-from experiments.cli import main
 from scene import load_scene
 from scene.loading import dump_toml
+from waterbench.cli import main
 
 
 def run(*args):
-    return subprocess.run([sys.executable, "-m", "experiments.cli", *args],
+    return subprocess.run([sys.executable, "-m", "waterbench.cli", *args],
                           capture_output=True, text=True, timeout=120)
 
 

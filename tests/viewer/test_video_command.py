@@ -8,11 +8,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from experiments.cli import main
 from scene.loading import load_scene
 from tests.viewer.test_video_encode import decoded
 from viewer.segments import choose_segments, frame_counts
 from viewer.video import LiveViews, walkthrough_frames
+from waterbench.cli import main
 
 pytestmark = pytest.mark.gl
 SIZE = (96, 64)

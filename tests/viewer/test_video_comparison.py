@@ -12,8 +12,7 @@ import re
 import numpy as np
 import pytest
 
-from experiments.cache import render_spec
-from experiments.cli import main
+from experiments.runs.cache import render_spec
 from scene.loading import load_scene, with_overrides
 from viewer.comparison import (
     RunningScores,
@@ -24,6 +23,7 @@ from viewer.comparison import (
 )
 from viewer.segments import choose_segments
 from viewer.video import comparison_frames
+from waterbench.cli import main
 
 VIDEO = (96, 64)
 
@@ -76,7 +76,7 @@ def stand_in_references(tmp_path_factory):
 
 @pytest.mark.gl
 def test_comparison_frames_score_and_show_both_sides(gl, stand_in_references):
-    from experiments.effects import load_buffers
+    from experiments.measure.effects import load_buffers
     from viewer.comparison import load_reference
 
     scene, refs = stand_in_references

@@ -9,11 +9,11 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from experiments.cli import main
 from scene.loading import load_scene, scene_from_dict, to_dict
 from viewer.headless import play
 from viewer.live import LiveView
 from viewer.session import ViewerSession
+from waterbench.cli import main
 
 pytestmark = pytest.mark.gl
 SIZE = (96, 96)

@@ -8,7 +8,6 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from experiments.cli import main
 from realtime.variants import EFFECTS, SEED, effect_variants
 from tests.viewer.tiny_view import TINY_OVERRIDES, TINY_SIZE, end_session, tiny_session
 from viewer import hud
@@ -22,6 +21,7 @@ from viewer.keys import (
     variant_keys,
 )
 from viewer.window import key_codes, pressed_name
+from waterbench.cli import main
 
 
 def test_every_effect_of_the_table_has_a_key_and_a_hud_name():

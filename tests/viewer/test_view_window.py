@@ -46,7 +46,7 @@ def x_display():
 @pytest.mark.gl
 def test_view_opens_a_window_for_three_frames(x_display):
     env = {**os.environ, "DISPLAY": x_display}
-    run = subprocess.run([sys.executable, "-m", "experiments.cli", "view", "pool", "--frames",
+    run = subprocess.run([sys.executable, "-m", "waterbench.cli", "view", "pool", "--frames",
                           "3", "--size", "96x96"], env=env, capture_output=True, text=True,
                          timeout=180)
     assert run.returncode == 0, run.stderr

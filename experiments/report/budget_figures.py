@@ -1,0 +1,208 @@
+"""The error budget's table and figure: ``figures/budget.md``, ``.tex``, ``.pdf``, ``.png``.
+
+Per scene, one row per configuration (``experiments.study.budget``): the upgrades (seed, each effect
+alone at its best variant, everything at best) with the warm frame time and its ratio to the
+seed's, then the oracle rows (the seed with one reference term, or all four), then the noise
+floor. Every non-seed cell carries, in parentheses, its fall in error against the seed
+(positive: closer to the reference; for SSIM, the rise). ``*`` marks a score within the
+reference's noise floor. The Markdown names, per scene, the term whose oracle lowers FLIP the
+most: the largest error source. The figure is a bar chart of composite FLIP per configuration.
+A scene whose budget a failed render left out (``experiments.runs.failures``) is listed as
+``failed`` in both tables and named under the figure.
+
+Example::
+
+    >>> paths = budget_figures("results/default", "results/default/figures")
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import pandas as pd
+
+from experiments.report.figures import save_figure
+from experiments.report.tables import UNRESOLVED_MARK, format_score
+from experiments.runs.failures import FAILED_MARK
+from experiments.study.budget import ALL, NONE, ORACLE, SEED, UPGRADE, read_budget
+from scene.images import write_text
+
+COLUMNS = (("ssim", "SSIM"), ("flip", "FLIP"), ("ciede2000", "CIEDE2000"))
+PRIMARY = "flip"
+BASELINES = (SEED, f"oracle:{NONE}")  # the rows the falls are measured from
+NOTE = ("In parentheses: the fall in error against seed (upgrades) or oracle:none (oracle "
+        "rows); positive: closer to the reference (for SSIM, the rise). " + UNRESOLVED_MARK
+        + " marks a score within the reference's seed-to-seed noise floor. ms: median warm "
+        "frame time; x seed: its ratio to the seed's. oracle:none is the seed's composite "
+        "recomputed by the composite twin (equal to seed); oracle:TERM takes TERM from the "
+        "reference on the pixels where both renderers see water; oracle:all takes all four, "
+        "and what error remains is the composite formula's own.")
+
+
+FAILED_NOTE = (f"{FAILED_MARK}: the budget of this scene was not computed, a render it needs "
+               "failed (failures.csv names it; the next study run tries it again).")
+
+
+def budget_figures(out_dir, figures_dir, failed_scenes=()) -> list[Path]:
+    """Write the budget's table and figure when ``out_dir`` has a budget; the paths.
+    ``failed_scenes``: scenes whose budget a failed render left out."""
+    table = read_budget(out_dir)
+    failed = sorted(set(failed_scenes) - (set(table.scene) if table is not None else set()))
+    if (table is None or table.empty) and not failed:
+        return []
+    if table is None:
+        table = pd.DataFrame(columns=["scene", "kind", "configuration", "metric"])
+    figures_dir = Path(figures_dir)
+    written = []
+    for name, text in (("budget.md", to_markdown(table, failed)),
+                       ("budget.tex", to_latex(table, failed))):
+        write_text(figures_dir / name, text)
+        written.append(figures_dir / name)
+    if not table.empty:
+        written += save_figure(bar_figure(table, failed=failed), figures_dir / "budget")
+    return written
+
+
+def scene_rows(table: pd.DataFrame, scene: str) -> list[dict]:
+    """The display rows of one scene: configuration, kind, cells per metric, ms, ratio."""
+    rows = table[table.scene == scene]
+    result = []
+    for configuration in dict.fromkeys(rows.configuration):
+        chosen = rows[rows.configuration == configuration]
+        first = chosen.iloc[0]
+        cells = {}
+        for metric, _ in COLUMNS:
+            row = chosen[chosen.metric == metric]
+            if row.empty:
+                cells[metric] = ""
+                continue
+            row = row.iloc[0]
+            cell = format_score(row.score, bool(row.resolved))
+            if configuration not in BASELINES and math.isfinite(row.fall):
+                cell += f" ({row.fall:+.3g})"
+            cells[metric] = cell
+        ms, ratio = first.realtime_ms, first.ratio_to_seed
+        result.append({"configuration": configuration, "kind": first.kind, **cells,
+                       "ms": f"{ms:.1f}" if math.isfinite(ms) else "",
+                       "ratio": f"{ratio:.2f}" if math.isfinite(ratio) else ""})
+    floor = rows.drop_duplicates("metric").set_index("metric").noise_floor
+    result.append({"configuration": "noise floor", "kind": "floor",
+                   **{m: format_score(floor[m], True) if m in floor else "" for m, _ in COLUMNS},
+                   "ms": "", "ratio": ""})
+    return result
+
+
+def single_terms(table: pd.DataFrame, scene: str, metric: str) -> pd.DataFrame:
+    """The oracle rows of one term each (not none, not all) of ``scene`` and ``metric``."""
+    return table[(table.scene == scene) & (table.metric == metric) & (table.kind == ORACLE)
+                 & ~table.configuration.isin([f"oracle:{NONE}", f"oracle:{ALL}"])]
+
+
+def largest_source(table: pd.DataFrame, scene: str, metric: str = PRIMARY) -> str:
+    """Which term's oracle lowers ``metric`` the most on ``scene``, in words."""
+    rows = table[(table.scene == scene) & (table.metric == metric)]
+    singles = single_terms(table, scene, metric)
+    start = rows[rows.configuration == f"oracle:{NONE}"]
+    together = rows[rows.configuration == f"oracle:{ALL}"]
+    if singles.empty or start.empty:
+        return f"**{scene}**: no oracle rows."
+    top = singles.loc[singles.fall.idxmax()]
+    term = top.configuration.split(":", 1)[1]
+    name = metric.upper()
+    if top.fall <= 0:
+        text = f"**{scene}**: no single reference term lowers composite {name}"
+    else:
+        text = (f"**{scene}**: the largest error source is **{term}**: the reference's {term} "
+                f"lowers composite {name} from {start.score.iloc[0]:.4g} to {top.score:.4g}")
+    if not together.empty:
+        text += (f"; all four terms together give {together.score.iloc[0]:.4g}, the error of "
+                 f"the composite formula itself (noise floor "
+                 f"{together.noise_floor.iloc[0]:.4g})")
+    others = []
+    for other, label in COLUMNS:
+        chosen = single_terms(table, scene, other)
+        if other != metric and not chosen.empty:
+            best = chosen.loc[chosen.fall.idxmax()]
+            others.append(f"{label} {best.configuration.split(':', 1)[1]}" if best.fall > 0
+                          else f"{label} none")
+    if others:
+        text += f". Largest by the other metrics: {', '.join(others)}"
+    return text + "."
+
+
+def to_markdown(table: pd.DataFrame, failed=()) -> str:
+    lines = ["# Error budget of the composite", ""]
+    for scene in sorted(set(table.scene) | set(failed)):
+        if scene in failed:
+            lines += [f"## {scene}", "", f"{FAILED_MARK} (see the note below).", ""]
+            continue
+        lines += [f"## {scene}", "", largest_source(table, scene), "",
+                  "| configuration | " + " | ".join(label for _, label in COLUMNS)
+                  + " | ms | x seed |", "|---" * (len(COLUMNS) + 3) + "|"]
+        for row in scene_rows(table, scene):
+            cells = [row["configuration"]] + [row[m] for m, _ in COLUMNS]
+            lines.append("| " + " | ".join(cells + [row["ms"], row["ratio"]]) + " |")
+        lines.append("")
+    return "\n".join(lines) + "\n" + NOTE + (f" {FAILED_NOTE}" if failed else "") + "\n"
+
+
+def _tex(text: str) -> str:
+    text = text.replace("_", r"\_").replace(UNRESOLVED_MARK, r"$^*$").replace("=", " = ")
+    return text.replace("oracle:", "oracle: ")
+
+
+def to_latex(table: pd.DataFrame, failed=()) -> str:
+    header = " & ".join(["configuration"] + [label for _, label in COLUMNS]
+                        + ["ms", r"$\times$ seed"])
+    note = NOTE + (f" {FAILED_NOTE}" if failed else "")
+    lines = [f"% {note}", "% Needs \\usepackage{booktabs}.",
+             r"\begin{tabular}{l" + "r" * (len(COLUMNS) + 2) + "}", r"\toprule",
+             header + r" \\"]
+    for scene in sorted(set(table.scene) | set(failed)):
+        title = rf"\multicolumn{{{len(COLUMNS) + 3}}}{{l}}{{\textit{{{_tex(scene)}}}}} \\"
+        lines += [r"\midrule", title]
+        if scene in failed:
+            lines.append(rf"\multicolumn{{{len(COLUMNS) + 3}}}{{l}}{{{FAILED_MARK}}} \\")
+            continue
+        kind = None
+        for row in scene_rows(table, scene):
+            if kind is not None and row["kind"] != kind:
+                lines.append(r"\addlinespace")
+            kind = row["kind"]
+            cells = [row["configuration"]] + [row[m] for m, _ in COLUMNS] + [row["ms"],
+                                                                              row["ratio"]]
+            lines.append(" & ".join(_tex(c) for c in cells) + r" \\")
+    lines += [r"\bottomrule", r"\end{tabular}", ""]
+    return "\n".join(lines)
+
+
+def bar_figure(table: pd.DataFrame, metric: str = PRIMARY, failed=()):
+    import matplotlib.pyplot as plt
+
+    scenes = sorted(set(table.scene))
+    chosen = table[table.metric == metric]
+    count = max(len(set(chosen[chosen.scene == s].configuration)) for s in scenes)
+    figure, axes = plt.subplots(len(scenes), 1, figsize=(5.0, 0.5 + 0.22 * count * len(scenes)
+                                                         + 0.4 * len(scenes)), squeeze=False)
+    colours = {UPGRADE: "tab:blue", ORACLE: "tab:orange"}
+    for ax, scene in zip(axes[:, 0], scenes):
+        rows = chosen[chosen.scene == scene].drop_duplicates("configuration")
+        y = range(len(rows))
+        ax.barh(list(y), rows.score, color=[
+            "tab:gray" if c in BASELINES else colours.get(k, "tab:green")
+            for c, k in zip(rows.configuration, rows.kind)])
+        floor = rows.noise_floor.iloc[0]
+        if math.isfinite(floor):
+            ax.axvline(floor, color="black", linestyle="--", linewidth=0.8,
+                       label="noise floor")
+            ax.legend(fontsize=6, loc="best")
+        ax.set_yticks(list(y), list(rows.configuration))
+        ax.invert_yaxis()
+        ax.set_title(f"{scene}: composite {metric.upper()} (lower is better)")
+        ax.set_xlabel(metric.upper())
+    if failed:
+        figure.suptitle(f"not shown, a render failed: {', '.join(failed)} (failures.csv)",
+                        fontsize=6, color="tab:red")
+    figure.tight_layout()
+    return figure

@@ -1,0 +1,225 @@
+"""The error budget of a scene: which effect costs the composite the most, and what fixing it buys.
+
+Two kinds of rows, per scene of a study with ``budget = true``, at the scene's own values:
+
+- ``upgrade``: the composite error (SSIM, FLIP, CIEDE2000 of the real-time final image against
+  reference seed 0) of the configurations ``seed`` (every effect seed), ``<effect>=<variant>``
+  (that effect alone at its ``best`` variant, ``realtime.presets``; effects whose best is the
+  seed are left out) and ``best`` (every effect at best), each with its warm frame time and
+  the ratio to the seed's. These are ordinary cached real-time renders: a single-effect one
+  has the same cache key as the study's render of that variant. A study with ``tune`` adds
+  ``seed_tuned`` after ``seed``: every effect seed, with every tuned effect's knobs at their
+  tuned values (``experiments.study.tuning``); its fall is what the settings alone buy.
+- ``oracle``: the seed's composite recomputed by the composite twin (``oracle:none``, which
+  equals the seed's final image where the twin is exact), and with one water-surface term
+  (``oracle:fresnel``, ``oracle:reflection``, ``oracle:refraction``, ``oracle:absorption``) or
+  all four (``oracle:all``) taken from the reference (``experiments.measure.oracle``). The reference
+  terms come from the noise-floor seed, so that their noise is independent of the seed-0 image
+  they are scored against.
+
+Every row has ``noise_floor`` (the same metric between reference seeds 1 and 0), ``resolved``,
+and ``fall``: how much lower the error is than the seed's (SSIM: how much higher), in the
+metric's units; positive means better. Upgrades fall from ``seed``, oracle rows from
+``oracle:none``.
+
+Rows of a scene are written atomically to ``OUT/budget_rows/<key>.json`` when computed (a
+re-run reuses them); ``OUT/budget.parquet`` and ``OUT/budget.csv`` hold the rows of the
+current plan, rewritten atomically.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from experiments.measure import composite_twin, effects, metrics, oracle
+from experiments.measure.effects import EFFECTS, compare, load_buffers
+from experiments.measure.metrics import METRICS, resolved
+from experiments.measure.oracle import BUFFERS, TERMS, improvement, oracle_composite
+from experiments.runs.cache import content_key, modules_version, render_dir, render_spec
+from experiments.study.results import package_versions
+from scene.errors import UserError
+from scene.images import atomic_write, read_json, write_json
+
+METRICS_SHOWN = ("ssim", "flip", "ciede2000")
+UPGRADE, ORACLE = "upgrade", "oracle"
+SEED, BEST, NONE, ALL = "seed", "best", "none", "all"
+ORACLE_TERMS = {f"oracle:{NONE}": (), **{f"oracle:{term}": (term,) for term in TERMS},
+                f"oracle:{ALL}": TERMS}  # configuration -> the terms taken from the reference
+ORACLES = tuple(ORACLE_TERMS)
+COLUMNS = ("study", "scene", "kind", "configuration", "variants", "metric", "score",
+           "noise_floor", "resolved", "higher_is_better", "fall", "realtime_ms",
+           "ratio_to_seed", "realtime_hash", "reference_hash", "noise_hash", "versions")
+
+
+class BudgetError(UserError):
+    """A budget that cannot be planned (the ``best`` preset names an unknown variant)."""
+
+
+@dataclass(frozen=True)
+class BudgetJob:
+    study: str
+    scene: str
+    configurations: tuple[tuple[str, str], ...]  # (configuration, real-time key), seed first
+    reference: str  # render keys of the reference seeds
+    noise: str
+    water_colour: tuple[float, float, float]
+    ior: float  # the water's, for composite variants that scale by 1 / eta^2
+    key: str
+
+    @property
+    def renders(self) -> tuple[str, ...]:
+        return tuple(key for _, key in self.configurations) + (self.reference, self.noise)
+
+
+def best_variants(known_variants: dict[str, list[str]]) -> dict[str, str]:
+    """The ``best`` preset over the effects that take a variant, checked against them."""
+    from realtime.presets import PRESETS
+
+    best = {effect: PRESETS[BEST].get(effect, SEED) for effect in sorted(known_variants)}
+    for effect, name in best.items():
+        if name not in known_variants[effect]:
+            raise BudgetError(f"the best preset names {effect}={name}, which is not a variant "
+                              f"(variants: {', '.join(known_variants[effect])})")
+    return best
+
+
+def upgrade_configurations(known_variants: dict[str, list[str]]) -> list[tuple[str, dict]]:
+    """(configuration, every effect -> variant): seed, each effect alone at best, best."""
+    seed = {effect: SEED for effect in sorted(known_variants)}
+    best = best_variants(known_variants)
+    order = [e for e in EFFECTS if e in seed] + [e for e in seed if e not in EFFECTS]
+    configurations = [(SEED, seed)]
+    for effect in order:
+        if best[effect] != SEED:
+            configurations.append((f"{effect}={best[effect]}", {**seed, effect: best[effect]}))
+    configurations.append((BEST, best))
+    return configurations
+
+
+def budget_job(study, label: str, scene, size, refs: list[str], add,
+               known_variants: dict[str, list[str]], tuned_knobs: dict | None = None
+               ) -> BudgetJob:
+    """The budget of one scene; ``add(spec, label)`` registers a render with the plan and
+    returns its key (the plan's own, so that identical renders are shared); ``tuned_knobs``
+    (``realtime`` knob -> value) adds the ``seed_tuned`` configuration."""
+    keys = []
+    for name, variants in upgrade_configurations(known_variants):
+        spec = render_spec("realtime", scene, size,
+                           {"variants": variants, "geometry": study.geometry})
+        keys.append((name, add(spec, label if name == SEED else f"{label} {name}")))
+        if name == SEED and tuned_knobs:
+            from experiments.study.knobs import overrides_of
+            from experiments.study.tuning import TUNED_VARIANT
+            from scene.loading import with_overrides
+
+            tuned = with_overrides(scene, overrides_of(tuned_knobs), "tuned knobs")
+            spec = render_spec("realtime", tuned, size,
+                               {"variants": variants, "geometry": study.geometry})
+            keys.append((TUNED_VARIANT, add(spec, f"{label} {TUNED_VARIANT}")))
+    water_colour = tuple(float(c) for c in scene.realtime.water_colour)
+    ior = float(scene.water.ior)
+    key = content_key([study.name, label, "budget", keys, refs, water_colour, ior,
+                       METRICS_SHOWN, code_version()])
+    return BudgetJob(study.name, label, tuple(keys), refs[0], refs[1], water_colour, ior, key)
+
+
+def code_version() -> str:
+    """Hash of the code that computes budget rows, so that a change recomputes them."""
+    return modules_version(sys.modules[__name__], oracle, composite_twin, metrics, effects)
+
+
+def warm_ms(meta: dict) -> float:
+    """The median warm frame time of a real-time render (its total time before that existed)."""
+    return float(meta.get("warm_ms", meta.get("total_ms", float("nan"))))
+
+
+def budget_rows(job: BudgetJob, renders: dict[str, dict], cache_dir) -> list[dict]:
+    """Every row of one scene's budget, from the cached render directories."""
+    composite = EFFECTS["composite"]
+    directory = {key: render_dir(cache_dir, renders[key]) for key in job.renders}
+    reference = load_buffers(directory[job.reference], BUFFERS)
+    noise = load_buffers(directory[job.noise], BUFFERS)
+    floors = compare(composite, noise, reference, METRICS_SHOWN)
+    seed_key = job.configurations[0][1]
+    common = {"study": job.study, "scene": job.scene, "reference_hash": job.reference,
+              "noise_hash": job.noise, "versions": package_versions()}
+
+    def rows_of(kind, configuration, variants, scores, baseline, ms, seed_ms, key):
+        return [{**common, "kind": kind, "configuration": configuration,
+                 "variants": json.dumps(variants, sort_keys=True), "metric": metric,
+                 "score": scores[metric], "noise_floor": floors[metric],
+                 "resolved": resolved(metric, scores[metric], floors[metric]),
+                 "higher_is_better": METRICS[metric].higher_is_better,
+                 "fall": improvement(baseline[metric], scores[metric],
+                                     METRICS[metric].higher_is_better),
+                 "realtime_ms": ms, "ratio_to_seed": ms / seed_ms if seed_ms else float("nan"),
+                 "realtime_hash": key} for metric in METRICS_SHOWN]
+
+    rows, upgrade_scores = [], {}
+    seed_ms = warm_ms(read_json(directory[seed_key] / "meta.json"))
+    for name, key in job.configurations:
+        meta = read_json(directory[key] / "meta.json")
+        final = load_buffers(directory[key], ("final",))
+        upgrade_scores[name] = compare(composite, final, reference, METRICS_SHOWN)
+        variants = {e: v for e, v in renders[key]["options"]["variants"].items() if v != SEED}
+        rows += rows_of(UPGRADE, name, variants, upgrade_scores[name], upgrade_scores[SEED],
+                        warm_ms(meta), seed_ms, key)
+    realtime = load_buffers(directory[seed_key], BUFFERS)
+    oracle = {configuration: oracle_scores(realtime, noise, reference, names, job.water_colour,
+                                           job.ior)
+              for configuration, names in ORACLE_TERMS.items()}
+    for configuration, scores in oracle.items():
+        rows += rows_of(ORACLE, configuration, {}, scores, oracle[f"oracle:{NONE}"],
+                        float("nan"), seed_ms, seed_key)
+    return rows
+
+
+def oracle_scores(realtime: dict, terms_from: dict, reference: dict, names, water_colour,
+                  ior: float):
+    """Composite scores of the seed with ``names`` terms from ``terms_from``."""
+    image = oracle_composite(realtime, terms_from, names, water_colour, ior=ior)
+    return compare(EFFECTS["composite"], {"final": image.astype(np.float32)}, reference,
+                   METRICS_SHOWN)
+
+
+def rows_path(out_dir, key: str) -> Path:
+    return Path(out_dir) / "budget_rows" / f"{key}.json"
+
+
+def has_rows(out_dir, key: str) -> bool:
+    return rows_path(out_dir, key).is_file()
+
+
+def save_rows(out_dir, key: str, rows: list[dict]) -> None:
+    write_json(rows_path(out_dir, key), rows)
+
+
+def collect(jobs, out_dir) -> pd.DataFrame | None:
+    """Rewrite ``budget.parquet`` / ``budget.csv`` from the finished jobs' rows (nothing when
+    the plan has no budget)."""
+    if not jobs:
+        return None
+    rows = []
+    for job in jobs:
+        if has_rows(out_dir, job.key):
+            rows.extend(read_json(rows_path(out_dir, job.key)))
+    table = pd.DataFrame(rows, columns=list(COLUMNS))
+    for column in ("score", "noise_floor", "fall", "realtime_ms", "ratio_to_seed"):
+        table[column] = table[column].astype("float64")
+    for column in ("resolved", "higher_is_better"):
+        table[column] = table[column].astype("bool")
+    out_dir = Path(out_dir)
+    atomic_write(out_dir / "budget.parquet", lambda tmp: table.to_parquet(tmp, index=False))
+    atomic_write(out_dir / "budget.csv", lambda tmp: table.to_csv(tmp, index=False))
+    return table
+
+
+def read_budget(out_dir) -> pd.DataFrame | None:
+    path = Path(out_dir) / "budget.parquet"
+    return pd.read_parquet(path) if path.is_file() else None

@@ -1,0 +1,161 @@
+"""Expand a study into the renders it needs and the comparisons (evaluations) it makes.
+
+For every scene and every *point* (the baseline, then each value of each sweep, one parameter
+at a time) the plan holds one real-time render per variant set (all ``seed``, plus one per
+non-seed variant of an effect, which changes only that effect, plus one per preset the study
+names, ``variant = "preset:<name>"`` on every effect) and two reference renders
+(the study's two seeds). With ``tuned`` (``experiments.study.tuning.study_tunings``), each
+tuned effect's baseline also gets a ``seed_tuned`` evaluation: the all-seed render with that
+effect's knobs at their tuned values. Each evaluation compares one effect of one real-time
+render with the first reference seed, and the second seed with the first (the noise
+floor). Renders shared between evaluations (e.g. the reference when only ``realtime.*``
+knobs are swept) appear once.
+
+Example::
+
+    >>> plan = make_plan(load_study("smoke"), {"geometry": ["seed", "normal_map"]})
+    >>> len(plan.renders), len(plan.evaluations)
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+
+from experiments.measure import effects as effect_definitions
+from experiments.measure import metrics
+from experiments.runs.cache import content_key, modules_version, render_spec
+from experiments.study.budget import budget_job
+from experiments.study.study_file import Study
+from scene.loading import with_overrides
+
+BASELINE = ""  # the ``parameter`` of rows measured at the scene's own values
+PRESET_LABEL = "preset:"  # the ``variant`` of rows measured on a preset's render
+
+
+@dataclass(frozen=True)
+class Evaluation:
+    study: str
+    scene: str
+    effect: str
+    variant: str
+    parameter: str
+    value: str
+    metrics: tuple[str, ...]
+    realtime: str  # render keys
+    reference: str
+    noise: str
+    key: str
+
+
+@dataclass(frozen=True)
+class Plan:
+    study: Study
+    renders: dict[str, dict]  # key -> render spec, in a useful order
+    evaluations: tuple[Evaluation, ...]
+    budgets: tuple = ()  # experiments.study.budget.BudgetJob, one per scene when the study asks
+
+    def label(self, key: str) -> str:
+        spec = self.renders[key]
+        return f"{spec['renderer']} {spec.get('label', key[:8])}"
+
+
+def value_label(value) -> str:
+    return value if isinstance(value, str) else json.dumps(value)
+
+
+def points(study: Study, label: str):
+    """(parameter, value label, scene, effects) for the baseline and every sweep value."""
+    scene = study.scenes[label]
+    yield BASELINE, "", scene, study.effects
+    for sweep in study.sweeps:
+        if label not in sweep.scenes:
+            continue
+        for value in sweep.values:
+            yield (sweep.parameter, value_label(value),
+                   with_overrides(scene, {sweep.parameter: value}, study.source), sweep.effects)
+
+
+def make_plan(study: Study, known_variants: dict[str, list[str]],
+              tuned: dict | None = None) -> Plan:
+    """``known_variants`` is ``realtime.effect_variants()``: the effects that take a variant;
+    ``tuned`` maps (scene label, effect) to a ``TuneResult`` (seed_tuned rows)."""
+    renders: dict[str, dict] = {}
+    evaluations: list[Evaluation] = []
+    budgets = []
+    seed_variants = {effect: "seed" for effect in sorted(known_variants)}
+    metrics_code = code_version_of_metrics()
+
+    def add(spec, label):
+        renders.setdefault(spec["key"], {**spec, "label": label})
+        return spec["key"]
+
+    for label in study.scenes:
+        size = study.scene_size(label)
+        for parameter, value, scene, effects in points(study, label):
+            where = f"{label}" + (f" {parameter}={value}" if parameter else "")
+            refs = [add(render_spec("reference", scene, size,
+                                    {"quality": study.quality, "seed": seed}),
+                        f"{where} seed {seed}") for seed in study.seeds]
+            tuned_here = {effect: tuned[label, effect].knobs_tuned for effect in study.tune
+                          if parameter == BASELINE and (label, effect) in (tuned or {})}
+            if study.budget and parameter == BASELINE:
+                budgets.append(budget_job(study, label, scene, size, refs, add, known_variants,
+                                          tuned_knobs(tuned_here)))
+            for effect in effects:
+                for variant in study.variants[effect] + tuple(PRESET_LABEL + name
+                                                              for name in study.presets):
+                    variants = configuration(variant, effect, seed_variants)
+                    rt = add(render_spec("realtime", scene, size,
+                                         {"variants": variants, "geometry": study.geometry}),
+                             where + ("" if variant == "seed" else
+                                      f" {variant}" if variant.startswith(PRESET_LABEL)
+                                      else f" {effect}={variant}"))
+                    metrics = study.metrics[effect]
+                    key = content_key([study.name, label, effect, variant, parameter, value,
+                                       rt, refs, metrics, metrics_code])
+                    evaluations.append(Evaluation(study.name, label, effect, variant, parameter,
+                                                  value, metrics, rt, refs[0], refs[1], key))
+                if effect in tuned_here:
+                    evaluations.append(tuned_evaluation(study, label, effect, scene, size,
+                                                        tuned_here[effect], seed_variants,
+                                                        refs, add, metrics_code))
+    return Plan(study, renders, tuple(evaluations), tuple(budgets))
+
+
+def tuned_knobs(by_effect: dict) -> dict:
+    """One knob dict from every tuned effect's knobs (each effect has knobs of its own)."""
+    return {name: value for knobs in by_effect.values() for name, value in knobs.items()}
+
+
+def tuned_evaluation(study, label, effect, scene, size, knobs, seed_variants, refs, add,
+                     metrics_code) -> Evaluation:
+    """The ``seed_tuned`` evaluation of one effect: the all-seed render with its knobs."""
+    from experiments.study.knobs import overrides_of
+    from experiments.study.tuning import TUNED_VARIANT
+
+    tuned_scene = with_overrides(scene, overrides_of(knobs), f"{study.source}: tuned knobs")
+    rt = add(render_spec("realtime", tuned_scene, size,
+                         {"variants": dict(seed_variants), "geometry": study.geometry}),
+             f"{label} {effect} {TUNED_VARIANT}")
+    metrics = study.metrics[effect]
+    key = content_key([study.name, label, effect, TUNED_VARIANT, BASELINE, "", rt, refs,
+                       metrics, metrics_code])
+    return Evaluation(study.name, label, effect, TUNED_VARIANT, BASELINE, "", metrics, rt,
+                      refs[0], refs[1], key)
+
+
+def configuration(variant: str, effect: str, seed_variants: dict[str, str]) -> dict[str, str]:
+    """Every effect -> variant of the render measured as ``variant`` of ``effect``: the seed
+    but for that one effect, or a whole preset (``preset:<name>``)."""
+    if variant.startswith(PRESET_LABEL):
+        from realtime.presets import PRESETS
+
+        preset = PRESETS[variant[len(PRESET_LABEL):]]
+        return {e: preset.get(e, "seed") for e in seed_variants}
+    return {**seed_variants, effect: variant} if variant != "seed" else dict(seed_variants)
+
+
+def code_version_of_metrics() -> str:
+    """Hash of the comparison code, so that a changed metric recomputes its rows."""
+    return modules_version(metrics, effect_definitions)

@@ -1,0 +1,115 @@
+"""Results in long format: one row per (scene, effect, variant, sweep point, metric).
+
+Columns: study, scene, effect, variant, parameter, value, metric, score, noise_floor, resolved,
+worse_than_seed, higher_is_better, realtime_ms, realtime_cold_ms, reference_s, realtime_hash,
+reference_hash, noise_hash, versions (JSON of package versions). ``parameter`` is "" (and ``value``
+"") on baseline rows; ``value`` is a string (numbers as JSON) so that sweeps over strings
+(``realtime.shadow_culling``) fit. ``realtime_ms`` is the real-time render's median warm frame time
+and ``realtime_cold_ms`` its first frame with pipeline construction and shader compilation
+(``realtime.render``). ``worse_than_seed`` (``experiments.measure.flags``) is computed over the
+whole table when it is written: a non-seed variant whose error exceeds the seed's at the same
+scene, effect, metric and sweep point by more than the noise floor.
+
+Rows of each evaluation are written to ``OUT/rows/<key>.json`` atomically as soon as they are
+computed, so an interrupted run keeps them; ``results.parquet`` and ``results.csv`` are then
+rewritten atomically from the rows of the current plan.
+
+Example::
+
+    >>> table = read_results("results/smoke")
+    >>> table[table.metric == "ssim"][["scene", "effect", "score", "noise_floor"]]
+"""
+
+from __future__ import annotations
+
+import functools
+import importlib.metadata
+import json
+from pathlib import Path
+
+import pandas as pd
+
+from experiments.measure.flags import worse_than_seed
+from scene.images import atomic_write, read_json, write_json
+
+COLUMNS = ("study", "scene", "effect", "variant", "parameter", "value", "metric", "score",
+           "noise_floor", "resolved", "worse_than_seed", "higher_is_better", "realtime_ms",
+           "realtime_cold_ms", "reference_s", "realtime_hash", "reference_hash", "noise_hash",
+           "versions")
+_PACKAGES = ("waterbench", "numpy", "mitsuba", "drjit", "moderngl", "scikit-image",
+             "flip-evaluator", "colour-science", "OpenEXR")
+
+
+@functools.lru_cache(maxsize=1)
+def package_versions() -> str:
+    versions = {}
+    for name in _PACKAGES:
+        try:
+            versions[name] = importlib.metadata.version(name)
+        except importlib.metadata.PackageNotFoundError:
+            versions[name] = None
+    return json.dumps(versions, sort_keys=True)
+
+
+def rows_dir(out_dir) -> Path:
+    return Path(out_dir) / "rows"
+
+
+def rows_path(out_dir, key: str) -> Path:
+    return rows_dir(out_dir) / f"{key}.json"
+
+
+def has_rows(out_dir, key: str) -> bool:
+    return rows_path(out_dir, key).is_file()
+
+
+def save_rows(out_dir, key: str, rows: list[dict]) -> None:
+    """Store one evaluation's rows (atomically; JSON keeps inf and NaN scores)."""
+    write_json(rows_path(out_dir, key), rows)
+
+
+def load_rows(out_dir, key: str) -> list[dict]:
+    return read_json(rows_path(out_dir, key))
+
+
+def write_results(out_dir, rows: list[dict]) -> pd.DataFrame:
+    """Write ``results.parquet`` and ``results.csv`` (each atomically); returns the table."""
+    table = pd.DataFrame(rows, columns=list(COLUMNS))
+    for column in ("score", "noise_floor", "realtime_ms", "realtime_cold_ms", "reference_s"):
+        table[column] = table[column].astype("float64")
+    for column in ("resolved", "higher_is_better"):
+        table[column] = table[column].astype("bool")
+    table["worse_than_seed"] = worse_than_seed(table)
+    out_dir = Path(out_dir)
+    atomic_write(out_dir / "results.parquet", lambda tmp: table.to_parquet(tmp, index=False))
+    atomic_write(out_dir / "results.csv", lambda tmp: table.to_csv(tmp, index=False))
+    return table
+
+
+def read_results(out_dir) -> pd.DataFrame:
+    path = Path(out_dir) / "results.parquet"
+    if not path.is_file():
+        from scene.errors import UserError
+
+        raise UserError(f"{path}: no results here; run `waterbench study run` first")
+    try:
+        table = pd.read_parquet(path)
+    except (OSError, ValueError, RuntimeError) as error:  # truncated or not parquet
+        from scene.errors import UserError
+
+        raise UserError(f"{path}: not a readable results table ({str(error)[:120]}); run "
+                        "`waterbench study run` again to rewrite it") from None
+    missing = [c for c in ("scene", "effect", "variant", "metric", "score", "parameter",
+                           "value") if c not in table]
+    if missing:
+        from scene.errors import UserError
+
+        raise UserError(f"{path}: column {missing[0]}: missing (not a waterbench results "
+                        "table)")
+    table["parameter"] = table["parameter"].fillna("")
+    table["value"] = table["value"].fillna("")
+    if "realtime_cold_ms" not in table:  # results written before the column existed
+        table["realtime_cold_ms"] = float("nan")
+    if "worse_than_seed" not in table:
+        table["worse_than_seed"] = worse_than_seed(table)
+    return table

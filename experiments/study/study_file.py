@@ -1,0 +1,281 @@
+"""Study files (TOML): which scenes, effects, variants and parameter sweeps to measure.
+
+Keys (all checked; an unknown key, a wrong type or value raises ``StudyError`` naming the
+file and the dotted key, which the command line prints as one line with exit status 2)::
+
+    name = "smoke"                    # default: the file's stem
+    description = "..."
+    scenes = ["pool"]                 # shipped scene names or TOML paths (relative to this file)
+    effects = ["caustics", "shadows"] # default: every effect
+    size = [96, 96]                   # image width, height (pixels); default: each scene's own
+    quality = "preview"               # reference quality: preview | standard | paper
+    seeds = [0, 1]                    # reference seeds: the reference, and its noise-floor twin
+    geometry = "auto"                 # real-time water geometry: auto | tessellation | grid
+    metrics = ["ssim", "mae"]         # optional filter on each effect's metrics
+    overrides = { "realtime.shadow_map_size" = 1024 }   # dotted scene keys, every scene
+    presets = ["best"]                # every effect also at each preset's variants
+                                      # (realtime.presets), rows with variant "preset:best"
+    budget = true                     # the error budget per scene (experiments.study.budget);
+                                      # default false
+    tune = ["absorption", "shadows"]  # seed_tuned rows: knobs tuned per scene and effect
+                                      # (experiments.study.tuning); effects with knobs only
+    tune_on = "pool"                  # optional: fit on this scene, evaluate on every one
+    tune_evaluations = 150            # real-time renders per tune (default 150)
+
+    [variants]                        # real-time variants per effect; default ["seed"]
+    fresnel = ["seed", "schlick"]
+
+    [[sweeps]]                        # one parameter at a time, every other at the scene's value
+    parameter = "water.waves.0.amplitude"
+    values = [0.0, 0.02, 0.05]
+    effects = ["geometry"]            # optional: default every effect of the study
+    scenes = ["pool"]                 # optional: default every scene of the study
+
+Example::
+
+    >>> study = load_study("smoke")
+    >>> study.effects[0]
+    'geometry'
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+from experiments.measure.effects import EFFECTS
+from experiments.measure.metrics import METRICS
+from scene.errors import SceneError, UserError
+from scene.loading import load_scene, shipped_scenes, with_overrides
+from scene.model import Scene
+from scene.tomlfile import read_toml
+
+STUDIES_DIR = Path(__file__).resolve().parent / "studies"
+QUALITIES = ("preview", "standard", "paper")
+GEOMETRIES = ("auto", "tessellation", "grid")
+_KEYS = {"name", "description", "scenes", "effects", "size", "quality", "seeds", "geometry",
+         "metrics", "overrides", "variants", "sweeps", "budget", "presets", "tune",
+         "tune_on", "tune_evaluations"}
+_SWEEP_KEYS = {"parameter", "values", "effects", "scenes"}
+
+
+class StudyError(UserError):
+    """A study file that cannot be used: names the file and the offending key."""
+
+    def __init__(self, source: str, key: str, message: str):
+        self.source, self.key, self.message = source, key, message
+        super().__init__(f"{source}: {key}: {message}")
+
+
+@dataclass(frozen=True)
+class Sweep:
+    parameter: str
+    values: tuple
+    effects: tuple[str, ...]
+    scenes: tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class Study:
+    name: str
+    description: str
+    source: str
+    scenes: dict[str, Scene]  # label -> scene with the study's overrides applied
+    effects: tuple[str, ...]
+    variants: dict[str, tuple[str, ...]]
+    sweeps: tuple[Sweep, ...]
+    size: tuple[int, int] | None
+    quality: str
+    seeds: tuple[int, int]
+    geometry: str
+    metrics: dict[str, tuple[str, ...]]  # effect -> metrics computed
+    budget: bool = False  # compute the error budget (experiments.study.budget)
+    presets: tuple[str, ...] = ()  # realtime.presets measured on every effect, besides seed
+    tune: tuple[str, ...] = ()  # effects whose seed knobs are tuned (seed_tuned rows)
+    tune_on: str = ""  # the scene the knobs are fitted on ("": each scene on itself)
+    tune_evaluations: int = 150
+
+    def scene_size(self, label: str) -> tuple[int, int]:
+        return self.size or tuple(self.scenes[label].camera.resolution)
+
+
+def shipped_studies() -> dict[str, Path]:
+    return {p.stem: p for p in sorted(STUDIES_DIR.glob("*.toml"))}
+
+
+def resolve_study_path(name_or_file: str) -> Path:
+    shipped = shipped_studies()
+    if str(name_or_file) in shipped:
+        return shipped[str(name_or_file)]
+    path = Path(name_or_file)
+    if path.suffix == ".toml" or path.exists():
+        return path
+    raise StudyError(str(name_or_file), "study",
+                     f"no such study; shipped studies are {', '.join(shipped)}")
+
+
+def load_study(name_or_file, known_variants: dict[str, list[str]] | None = None) -> Study:
+    """Load and fully check a study; ``known_variants`` (``realtime.effect_variants()``)
+    also checks the variant names."""
+    path = resolve_study_path(str(name_or_file))
+    source = str(path)
+    def fail(key, message):
+        raise StudyError(source, key, message) from None
+
+    data = read_toml(path, fail)  # not UTF-8, bad TOML, runaway nesting: one StudyError
+    return study_from_dict(data, source, path.parent, path.stem, known_variants)
+
+
+def study_from_dict(data: dict, source: str = "<study>", base_dir: Path | None = None,
+                    default_name: str = "study", known_variants=None) -> Study:
+    def fail(key, message):
+        raise StudyError(source, key, message)
+
+    for key in data:
+        if key not in _KEYS:
+            fail(key, f"unknown key (allowed: {', '.join(sorted(_KEYS))})")
+    name = _typed(data.get("name", default_name), str, "name", fail)
+    description = _typed(data.get("description", ""), str, "description", fail)
+    overrides = _typed(data.get("overrides", {}), dict, "overrides", fail)
+    scene_names = _string_list(data.get("scenes"), "scenes", fail, allow_empty=False)
+    scenes = {}
+    for i, scene_name in enumerate(scene_names):
+        scenes[Path(scene_name).stem] = _scene(scene_name, base_dir, overrides, source,
+                                               f"scenes[{i}]", fail)
+    effects = _string_list(data.get("effects", list(EFFECTS)), "effects", fail, False)
+    for i, effect in enumerate(effects):
+        if effect not in EFFECTS:
+            fail(f"effects[{i}]", f"unknown effect {effect!r} (known: {', '.join(EFFECTS)})")
+    size = data.get("size")
+    if size is not None:
+        if (not isinstance(size, list) or len(size) != 2
+                or not all(isinstance(v, int) and not isinstance(v, bool) and 16 <= v <= 16384
+                           for v in size)):
+            fail("size", "expected [width, height], integers from 16 to 16384")
+        size = (size[0], size[1])
+    quality = _typed(data.get("quality", "standard"), str, "quality", fail)
+    if quality not in QUALITIES:
+        fail("quality", f"must be one of {', '.join(QUALITIES)}")
+    geometry = _typed(data.get("geometry", "auto"), str, "geometry", fail)
+    if geometry not in GEOMETRIES:
+        fail("geometry", f"must be one of {', '.join(GEOMETRIES)}")
+    seeds = data.get("seeds", [0, 1])
+    if (not isinstance(seeds, list) or len(seeds) != 2 or seeds[0] == seeds[1]
+            or not all(isinstance(s, int) and not isinstance(s, bool) and s >= 0
+                       for s in seeds)):
+        fail("seeds", "expected two different non-negative integers")
+    variants = _variants(data.get("variants", {}), effects, known_variants, fail)
+    metrics = _metrics(data.get("metrics"), effects, fail)
+    budget = _typed(data.get("budget", False), bool, "budget", fail)
+    presets = _presets(data.get("presets", []), fail)
+    from experiments.study.tuning import parse_tune_keys
+
+    tune, tune_on, tune_evaluations = parse_tune_keys(data, effects, scenes, fail)
+    sweeps = tuple(_sweep(s, i, scenes, effects, overrides, source, fail)
+                   for i, s in enumerate(_typed(data.get("sweeps", []), list, "sweeps", fail)))
+    return Study(name, description, source, scenes, tuple(effects), variants, sweeps, size,
+                 quality, (seeds[0], seeds[1]), geometry, metrics, budget, presets, tune,
+                 tune_on, tune_evaluations)
+
+
+def _presets(names, fail) -> tuple[str, ...]:
+    from realtime.presets import PRESETS
+
+    names = _string_list(names, "presets", fail)
+    for i, name in enumerate(names):
+        if name not in PRESETS or name == "seed":
+            fail(f"presets[{i}]", f"unknown preset {name!r} (known: "
+                                  f"{', '.join(p for p in PRESETS if p != 'seed')}; seed is "
+                                  "always measured)")
+    return tuple(names)
+
+
+def _typed(value, kind, key, fail):
+    if not isinstance(value, kind) or isinstance(value, bool) and kind is not bool:
+        fail(key, f"expected {'a table' if kind is dict else f'a {kind.__name__}'}")
+    return value
+
+
+def _string_list(value, key, fail, allow_empty=True) -> list[str]:
+    if value is None:
+        fail(key, "missing")
+    if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
+        fail(key, "expected a list of strings")
+    if not value and not allow_empty:
+        fail(key, "must not be empty")
+    if len(set(value)) != len(value):
+        fail(key, "contains a name twice")
+    return value
+
+
+def _scene(name, base_dir, overrides, source, key, fail) -> Scene:
+    if name not in shipped_scenes() and base_dir is not None and not Path(name).is_absolute():
+        name = str(base_dir / name)
+    try:
+        scene = load_scene(name)
+        return with_overrides(scene, overrides, f"{source}: overrides") if overrides else scene
+    except SceneError as error:
+        fail(key, f"{name}: {error.key}: {error.message}")
+
+
+def _variants(table, effects, known, fail) -> dict[str, tuple[str, ...]]:
+    _typed(table, dict, "variants", fail)
+    result = {effect: ("seed",) for effect in effects}
+    for effect, names in table.items():
+        key = f"variants.{effect}"
+        if effect not in effects:
+            fail(key, "effect is not among the study's effects")
+        names = _string_list(names, key, fail, allow_empty=False)
+        if known is not None:
+            for name in names:
+                if name not in known.get(effect, ["seed"]):
+                    fail(key, f"unknown variant {name!r} (known: "
+                              f"{', '.join(known.get(effect, ['seed']))})")
+        result[effect] = tuple(names)
+    return result
+
+
+def _metrics(names, effects, fail) -> dict[str, tuple[str, ...]]:
+    if names is None:
+        return {effect: EFFECTS[effect].metrics for effect in effects}
+    names = _string_list(names, "metrics", fail, allow_empty=False)
+    for i, name in enumerate(names):
+        if name not in METRICS:
+            fail(f"metrics[{i}]", f"unknown metric {name!r} (known: {', '.join(METRICS)})")
+    chosen = {}
+    for effect in effects:
+        chosen[effect] = tuple(n for n in EFFECTS[effect].metrics if n in names)
+        if not chosen[effect]:
+            fail("metrics", f"none applies to effect {effect} "
+                            f"(it has {', '.join(EFFECTS[effect].metrics)})")
+    return chosen
+
+
+def _sweep(table, i, scenes, effects, overrides, source, fail) -> Sweep:
+    key = f"sweeps[{i}]"
+    _typed(table, dict, key, fail)
+    for k in table:
+        if k not in _SWEEP_KEYS:
+            fail(f"{key}.{k}", f"unknown key (allowed: {', '.join(sorted(_SWEEP_KEYS))})")
+    if "parameter" not in table:
+        fail(f"{key}.parameter", "missing")
+    parameter = _typed(table["parameter"], str, f"{key}.parameter", fail)
+    values = table.get("values")
+    if not isinstance(values, list) or not values:
+        fail(f"{key}.values", "expected a non-empty list")
+    sweep_effects = _string_list(table.get("effects", list(effects)), f"{key}.effects", fail,
+                                 False)
+    for effect in sweep_effects:
+        if effect not in effects:
+            fail(f"{key}.effects", f"{effect!r} is not among the study's effects")
+    sweep_scenes = _string_list(table.get("scenes", list(scenes)), f"{key}.scenes", fail, False)
+    for label in sweep_scenes:
+        if label not in scenes:
+            fail(f"{key}.scenes", f"{label!r} is not among the study's scenes")
+        for j, value in enumerate(values):
+            try:
+                with_overrides(scenes[label], {parameter: value}, source)
+            except SceneError as error:
+                fail(f"{key}.values[{j}]", f"{parameter} = {value!r} in scene {label}: "
+                                           f"{error.message}")
+    return Sweep(parameter, tuple(values), tuple(sweep_effects), tuple(sweep_scenes))
