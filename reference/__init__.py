@@ -2,13 +2,15 @@
 
 Entry point: ``render_reference(scene, out_dir, *, size=None, quality="standard", seed=0)``
 (see ``reference.render``). Mitsuba is imported only when a render starts, after
-``reference.variant`` has chosen the variant. Importing this package already points Dr.Jit at a
-usable libLLVM (``DRJIT_LIBLLVM_PATH``) when one exists, so that code importing drjit right
-after it gets the right back end; a missing or too-old LLVM is reported when a render starts.
+``reference.backend`` has chosen the Mitsuba backend. Importing this package already points
+Dr.Jit at a usable libLLVM (``DRJIT_LIBLLVM_PATH``) when one exists, so that code importing
+drjit right after it gets the right back end; a missing or too-old LLVM is reported when a
+render starts.
 """
 
+from reference.backend import prepare_llvm
 from reference.errors import LLVMError
-from reference.variant import prepare_llvm
+from reference.render import render_reference as _render
 
 try:
     prepare_llvm()
@@ -16,10 +18,8 @@ except LLVMError:
     pass
 
 
-def render_reference(scene, out_dir, *, size=None, quality="standard", seed=0, variant=None):
-    from reference.render import render_reference as _render
-
-    return _render(scene, out_dir, size=size, quality=quality, seed=seed, variant=variant)
+def render_reference(scene, out_dir, *, size=None, quality="standard", seed=0, backend=None):
+    return _render(scene, out_dir, size=size, quality=quality, seed=seed, backend=backend)
 
 
 __all__ = ["render_reference"]

@@ -3,10 +3,10 @@ the same code in every run.
 
 Dr.Jit does not copy a numpy array it is given: it reads numpy's own memory, and compiles a
 load from it as aligned (``align 64``) or not (``align 1``) by where that memory happens to
-start. numpy only promises 16 bytes, so the same render compiled different kernels from run to
-run, and Dr.Jit's on-disk kernel cache (keyed by the code) missed. Every numpy array the
+start. numpy only promises 16 bytes, so the same render would compile different kernels from
+run to run, and Dr.Jit's on-disk kernel cache (keyed by the code) would miss. Every numpy array the
 reference gives Dr.Jit goes through here: a copy that starts on a 64-byte boundary. (Packet
-gathers, which Dr.Jit also chooses by alignment, are off: ``reference.variant``.) Example::
+gathers, which Dr.Jit also chooses by alignment, are off: ``reference.backend``.) Example::
 
     origin = floats(points[:, 0])          # mi.Float over an aligned float32 copy
     texture = tensor(image)                # mi.TensorXf, the same

@@ -8,18 +8,17 @@ The light tracer is run once to compile its kernel and then timed; the render is
 
 from __future__ import annotations
 
+from reference.backend import activate
+from reference.mitsuba_scene import build_scene
 from reference.parts import TexelGrid, receiver_parts
 from reference.quality import preset
-from reference.variant import activate
 from scene.model import Scene
 
 
 def photon_throughput(scene: Scene, *, photons: int = 1 << 24, quality: str = "standard",
                       seed: int = 0) -> dict:
     activate()
-    from reference.light_tracer import trace_caustics
-    from reference.mitsuba_scene import build_scene
-
+    from reference.light_tracer import trace_caustics  # heavy: Dr.Jit
     q = preset(quality)
     parts = receiver_parts(scene)
     grids = {p.name: TexelGrid.for_part(p, q.caustic_texels_per_metre, q.max_texture_side)

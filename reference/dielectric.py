@@ -17,7 +17,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import drjit as dr  # imported after reference.variant.activate() (it sets DRJIT_LIBLLVM_PATH)
+import drjit as dr  # imported after reference.backend.activate() (it sets DRJIT_LIBLLVM_PATH)
 import mitsuba as mi
 
 

@@ -2,7 +2,8 @@
 
 - ``LLVMError``: Dr.Jit's LLVM back end has no usable libLLVM (missing, or too old: LLVM 15
   aborts the JIT with "Cannot select"); the message names the package to install.
-- ``VariantError``: a Mitsuba variant that does not exist or cannot run the reference.
+- ``BackendError``: a Mitsuba backend (``reference.backend``) that this Mitsuba build lacks,
+  that is not supported, or that cannot run the reference.
 - ``NonFiniteOutputError``: a render produced NaN or infinity in one of its outputs.
 """
 
@@ -19,7 +20,7 @@ class LLVMError(ReferenceUserError):
     pass
 
 
-class VariantError(ReferenceUserError):
+class BackendError(ReferenceUserError):
     pass
 
 

@@ -36,7 +36,7 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass, field
 
-import drjit as dr  # imported after reference.variant.activate() (it sets DRJIT_LIBLLVM_PATH)
+import drjit as dr  # imported after reference.backend.activate() (it sets DRJIT_LIBLLVM_PATH)
 import mitsuba as mi
 import numpy as np
 
@@ -135,7 +135,7 @@ def _accumulate(out, buffer, tallies: dict[str, np.ndarray]) -> None:
             dr.scatter_reduce(dr.ReduceOp.Add, sums, mi.Float64(values),
                               mi.UInt32(3 * i + channel), mode=dr.ReduceMode.Expand)
     dr.eval(buffer, sums)  # one kernel: the photons, their deposits and the tallies
-    dr.sync_thread()  # waiting here keeps both cores on the kernel (without: often ~1.8x slower)
+    dr.sync_thread()  # waiting here keeps every core on the kernel until it is done
     flat = np.asarray(sums, np.float64).reshape(len(TALLIES), 3)
     for name, value in zip(TALLIES, flat):
         tallies[name] += value

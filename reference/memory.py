@@ -16,10 +16,9 @@ The reference's peak memory (resident set of the rendering process) is modelled 
     pixels     1.5 KiB per pixel: the decomposed terms and every output in float64, their
                halves and sigma maps.
 
-Measured peak RSS on the pool (2-core machine, ``/usr/bin/time -v``) against this model:
-preview 64² 758 MiB (model 817), preview 256² 867 MiB (967), standard 128² 1818 MiB (2031): the
-model errs high by 8-12 %. The budget is ``WATERBENCH_REFERENCE_MEMORY_MB`` when set, else
-90 % of the memory the kernel reports available (``/proc/meminfo``), else 8 GiB.
+The constants are chosen so that the model errs high of the peak resident set, never low. The
+budget is ``WATERBENCH_REFERENCE_MEMORY_MB`` when set, else 90 % of the memory the kernel
+reports available (``/proc/meminfo``), else 8 GiB.
 
 Example::
 
@@ -31,7 +30,9 @@ from __future__ import annotations
 
 from reference.errors import ReferenceUserError
 from reference.mitsuba_scene import half_samples
+from reference.parts import TexelGrid, receiver_parts
 from reference.quality import Quality, preset
+from scene.loading import scene_from_dict
 from scene.memory_budget import MIB, memory_budget, within_budget
 
 ENV = "WATERBENCH_REFERENCE_MEMORY_MB"
@@ -53,8 +54,6 @@ class ReferenceMemoryError(ReferenceUserError):
 
 def estimate(scene, size, quality: Quality) -> dict[str, int]:
     """Bytes per part of the model: fixed, water, textures, view, pixels."""
-    from reference.parts import TexelGrid, receiver_parts
-
     w, h = size
     texels = 0
     for part in receiver_parts(scene):
@@ -96,7 +95,5 @@ def check_fits(scene, size, quality, budget: int | None = None) -> int:
 
 def check_spec_fits(spec: dict) -> int:
     """``check_fits`` for a reference render spec of ``experiments.runs.cache`` (a study's)."""
-    from scene.loading import scene_from_dict
-
     scene = scene_from_dict(spec["scene"], spec.get("label", spec["key"]))
     return check_fits(scene, tuple(spec["size"]), spec["options"]["quality"])

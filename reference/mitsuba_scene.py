@@ -1,4 +1,4 @@
-"""Translate a ``scene.Scene`` into Mitsuba 3 scenes (the variant must be active).
+"""Translate a ``scene.Scene`` into Mitsuba 3 scenes (the Mitsuba backend must be active).
 
 Three flavours share one geometry:
 - ``hybrid``: receivers are ``diffuse`` with their pattern as a bitmap and an ``area`` emitter of
@@ -190,7 +190,7 @@ def build_scene(scene: Scene, parts: list[Part], flavour: str, *, size, spp: int
         items["sensor"] = sensor_dict(scene, size, spp)
     handles.scene = mi.load_dict(items)
     if flavour == "tracer":
-        from reference.heightfield import WaterGrid
+        from reference.heightfield import WaterGrid  # heavy: Dr.Jit
 
         handles.water_grid = WaterGrid.build(handles.water)
         handles.receiver_scene = mi.load_dict({"type": "scene",

@@ -30,7 +30,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import drjit as dr  # imported after reference.variant.activate() (it sets DRJIT_LIBLLVM_PATH)
+import drjit as dr  # imported after reference.backend.activate() (it sets DRJIT_LIBLLVM_PATH)
 import mitsuba as mi
 import numpy as np
 

@@ -1,9 +1,8 @@
 """Quality presets of the reference: samples, photons, mesh and texture resolutions.
 
-``preview`` is for tests and the default study (128^2 in well under a minute), ``standard`` for
-single renders (the 512^2 pool in under a minute on two cores, seed-to-seed composite SSIM
-above 0.99), ``paper`` for figures (about five minutes for that pool). Any field can be
-overridden with ``dataclasses.replace``. Example::
+``preview`` is for tests and the default study, ``standard`` for single renders, ``paper`` for
+figures: each step up spends more samples, photons and resolution for less noise. Any field
+can be overridden with ``dataclasses.replace``. Example::
 
     q = preset("preview")
     q.spp, q.photons            # (16, 4194304)

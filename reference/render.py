@@ -29,15 +29,18 @@ from pathlib import Path
 
 import numpy as np
 
+from reference import adaptive
 from reference.arrays import tensor
+from reference.backend import activate
+from reference.emission import emission_textures
 from reference.errors import NonFiniteOutputError
 from reference.memory import check_fits as check_memory_fits
-from reference.mitsuba_scene import half_samples
+from reference.mitsuba_scene import build_scene, half_samples, sensor_dict
 from reference.parts import TexelGrid, albedo_texture, has_pattern, receiver_parts
 from reference.quality import Quality, preset
-from reference.variant import activate
+from scene.files import write_json
 from scene.geometry import water_mesh
-from scene.images import write_exr, write_json, write_png
+from scene.images import write_exr, write_png
 from scene.model import Scene
 
 MASKS = {"final": None, "reflection": "water_mask", "refraction": "water_mask",
@@ -55,18 +58,18 @@ def check_finite(name: str, image: np.ndarray) -> None:
 
 
 def render_reference(scene: Scene, out_dir, *, size=None, quality="standard", seed: int = 0,
-                     variant: str | None = None) -> dict:
-    """Render the reference of ``scene`` into ``out_dir``; returns the meta dict."""
-    mi = activate(variant)
-    from reference import light_tracer, terms
-    from reference.direct_light import direct_irradiance_halves
-    from reference.emission import emission_textures
-    from reference.mitsuba_scene import build_scene
-    from reference.water_path import WaterPathIntegrator
-
+                     backend: str | None = None) -> dict:
+    """Render the reference of ``scene`` into ``out_dir`` on the Mitsuba ``backend`` (default:
+    ``reference.backend``'s choice); returns the meta dict."""
     q = quality if isinstance(quality, Quality) else preset(quality)
     size = tuple(int(s) for s in (size or scene.camera.resolution))
     check_memory_fits(scene, size, q)  # refuse what would not fit before any work
+    mi = activate(backend)
+    # heavy: these load Dr.Jit and define Mitsuba plugins, once the backend is set
+    from reference import light_tracer, terms  # heavy
+    from reference.direct_light import direct_irradiance_halves  # heavy
+    from reference.water_path import WaterPathIntegrator  # heavy
+
     out_dir = Path(out_dir)
     timings: dict[str, float] = {}
     clock = time.perf_counter()
@@ -146,7 +149,7 @@ def render_reference(scene: Scene, out_dir, *, size=None, quality="standard", se
     total_ms = round((time.perf_counter() - t0) * 1000.0, 1)
     meta = {
         "renderer": "reference", "scene": scene.name, "size": list(size),
-        "variant": mi.variant(), "quality": q.name, "seed": seed,
+        "backend": mi.variant(), "quality": q.name, "seed": seed,
         "spp": 2 * half_samples(q.spp),
         "term_spp": q.term_spp,
         "refined": ({"region": list(region), "spp": 2 * half_samples(q.adaptive_spp)}
@@ -184,12 +187,9 @@ def refine_noisiest(mi, scene, size, hybrid, view, use_half, halves, *, spp: int
     where the view is noisiest (``reference.adaptive``), in place. The rectangle is chosen
     from a pilot: two renders of ``PILOT_SPP`` samples of their own, one per photon half, so
     it is independent of every sample it re-weights. Returns the rectangle, or None."""
-    from reference.adaptive import PILOT_SPP, merge, noisiest_region
-    from reference.mitsuba_scene import sensor_dict
-
-    pilot = view_halves(mi, hybrid, view, use_half, spp=2 * PILOT_SPP, seed=seed,
+    pilot = view_halves(mi, hybrid, view, use_half, spp=2 * adaptive.PILOT_SPP, seed=seed,
                         salt=0x3C6EF372)
-    region = noisiest_region(*pilot)
+    region = adaptive.noisiest_region(*pilot)
     if region is None:
         return None
     per_half = half_samples(extra_spp)
@@ -197,7 +197,7 @@ def refine_noisiest(mi, scene, size, hybrid, view, use_half, halves, *, spp: int
     second = view_halves(mi, hybrid, view, use_half, spp=2 * per_half, seed=seed,
                          salt=0x5BD1E995, sensor=sensor)
     for k in range(2):
-        halves[k] = merge(halves[k], half_samples(spp), second[k], per_half, region)
+        halves[k] = adaptive.merge(halves[k], half_samples(spp), second[k], per_half, region)
     return region
 
 

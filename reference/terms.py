@@ -26,7 +26,7 @@ from __future__ import annotations
 
 import math
 
-import drjit as dr  # imported after reference.variant.activate()
+import drjit as dr  # imported after reference.backend.activate()
 import mitsuba as mi
 import numpy as np
 

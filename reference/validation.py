@@ -18,20 +18,19 @@ from pathlib import Path
 
 import numpy as np
 
-from reference.mitsuba_scene import half_samples
+from reference.backend import activate
+from reference.mitsuba_scene import build_scene, half_samples
 from reference.parts import TexelGrid, albedo_texture, has_pattern, receiver_parts
 from reference.quality import preset
 from reference.render import render_reference
-from reference.variant import activate
-from scene.images import read_exr, write_exr, write_json
+from scene.files import write_json
+from scene.images import read_exr, write_exr
 from scene.model import Scene
 
 
 def render_plain(scene: Scene, size, spp: int, seed: int, quality: str = "preview"):
     """Mitsuba's volpath alone with a sphere sun; returns (mean, per-pixel sigma), (h, w, 3)."""
     mi = activate()
-    from reference.mitsuba_scene import build_scene
-
     q = preset(quality)
     parts = receiver_parts(scene)
     albedos = {p.name: albedo_texture(scene, p, TexelGrid.for_part(

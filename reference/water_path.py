@@ -45,7 +45,7 @@ from __future__ import annotations
 
 import math
 
-import drjit as dr  # imported after reference.variant.activate() (it sets DRJIT_LIBLLVM_PATH)
+import drjit as dr  # imported after reference.backend.activate() (it sets DRJIT_LIBLLVM_PATH)
 import mitsuba as mi
 
 from reference.dielectric import interface

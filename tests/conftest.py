@@ -1,5 +1,6 @@
 """Suite-wide settings: the hypothesis profiles of the generated-input tests and their tally,
-and the ``gl`` fixture (the headless OpenGL context, or a skip).
+the ``gl`` fixture (the headless OpenGL context, or a skip) and the skip of the tests marked
+``mitsuba`` where Mitsuba cannot run.
 
 The tests marked ``generated`` (the fuzz tests of ``tests/fuzz``, the viewer's random key
 sequences) run the ``thorough`` profile (1,000 inputs per fuzzed kind) when the ``-m``
@@ -9,16 +10,23 @@ run the ``default`` profile (25 inputs per kind), so that the suite stays fast.
 ``WATERBENCH_FUZZ=default|thorough`` overrides the choice. The terminal summary prints, per
 kind, how many inputs were tried and which exit codes they got, and per renderer what the
 generated scenes held and how they ended (``tests.fuzz.tally``).
+
+A test marked ``mitsuba`` is skipped, with the one-line reason, when Mitsuba cannot run the
+reference here: not installed, no usable libLLVM for its LLVM backend, or a backend that fails
+to compile and run a kernel. The probe (``mitsuba_unusable``) runs once per session, at the
+first such test, and costs Mitsuba's import and one tiny kernel.
 """
 
 from __future__ import annotations
 
+import functools
 import os
 import re
 
 import pytest
 from hypothesis import HealthCheck, settings
 
+from scene.errors import UserError
 from tests.fuzz.tally import FUZZ_TALLY, SCENE_TALLY
 
 settings.register_profile("default", max_examples=25, deadline=None, derandomize=True,
@@ -54,6 +62,33 @@ def gl():
         return get_context()
     except ContextError as error:
         pytest.skip(str(error))
+
+
+@functools.cache
+def mitsuba_unusable() -> str | None:
+    """Why the reference cannot run on Mitsuba in this process (one line), or None where it
+    can: the backend ``reference.backend`` chooses is activated and runs one small kernel."""
+    try:
+        from reference.backend import activate
+
+        mi = activate()
+        import drjit as dr
+
+        doubled = mi.Float([1.0, 2.0]) * 2.0
+        dr.eval(doubled)
+        if doubled.numpy().tolist() != [2.0, 4.0]:
+            return f"Mitsuba's {mi.variant()} backend computes wrong values"
+    except (ImportError, UserError, RuntimeError) as error:
+        first_line = (str(error).strip().splitlines() or [type(error).__name__])[0]
+        return f"Mitsuba cannot run here: {first_line}"
+    return None
+
+
+def pytest_runtest_setup(item):
+    if item.get_closest_marker("mitsuba"):
+        reason = mitsuba_unusable()
+        if reason:
+            pytest.skip(reason)
 
 
 def pytest_terminal_summary(terminalreporter):

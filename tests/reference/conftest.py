@@ -6,9 +6,9 @@ from __future__ import annotations
 import dataclasses
 
 import pytest
-from reference_scenes import hybrid_scene, small_pool
 
 from scene.loading import load_scene
+from tests.reference.reference_scenes import hybrid_scene, small_pool
 
 
 @pytest.fixture(scope="session")
@@ -41,7 +41,7 @@ def wavy_render(tmp_path_factory, preview_quality):
 @pytest.fixture(scope="session")
 def wavy_hybrid(preview_quality):
     """The small wavy absorbing pool's hybrid scene at 16 x 16, and its water pixels."""
-    from reference.variant import activate
+    from reference.backend import activate
 
     activate()
     from reference.terms import pixel_rays, shape_index

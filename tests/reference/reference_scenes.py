@@ -22,7 +22,7 @@ def small_pool(waves: bool = True, absorption=(0.0, 0.0, 0.0), sun_radius_deg: f
 
 def hybrid_scene(scene, size, quality):
     """The hybrid scene of ``render_reference`` with one photon half as its emission."""
-    from reference.variant import activate
+    from reference.backend import activate
 
     activate()
     from reference import light_tracer

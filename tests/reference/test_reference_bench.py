@@ -38,7 +38,7 @@ def test_the_mean_radiance_is_summed_in_double_precision(tmp_path):
     import numpy as np
 
     from scene.images import write_exr
-    from waterbench.commands_reference import seed_to_seed_line
+    from waterbench.bench import seed_to_seed_line
 
     rng = np.random.default_rng(3)
     images = []

@@ -12,7 +12,7 @@ pytestmark = pytest.mark.mitsuba
 
 
 def test_texel_positions_follow_the_uv_mapping():
-    from reference.variant import activate
+    from reference.backend import activate
 
     activate()
     from reference.direct_light import texel_surface
@@ -31,7 +31,7 @@ def test_texel_positions_follow_the_uv_mapping():
 
 
 def test_direct_light_is_cosine_on_open_deck_and_zero_under_water():
-    from reference.variant import activate
+    from reference.backend import activate
 
     activate()
     from reference.direct_light import direct_irradiance

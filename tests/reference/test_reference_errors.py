@@ -1,4 +1,5 @@
-"""Variant selection, libLLVM detection and the one-line exit-2 errors of the reference CLI."""
+"""Mitsuba backend selection, libLLVM detection and the one-line exit-2 errors of the
+reference CLI."""
 
 from __future__ import annotations
 
@@ -10,8 +11,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from reference.errors import LLVMError, VariantError
-from reference.variant import choose_libllvm, choose_variant, llvm_major
+from realtime.errors import VariantError
+from reference.backend import ENV_BACKEND, choose_backend, choose_libllvm, llvm_major
+from reference.errors import BackendError, LLVMError
 
 ROOT = Path(__file__).resolve().parents[2]
 WATERBENCH = [sys.executable, "-m", "waterbench.cli"]
@@ -53,16 +55,27 @@ def test_missing_llvm_names_libllvm19(tmp_path):
         choose_libllvm([], preset=touch(tmp_path, "libLLVM-15.so"))
 
 
-def test_unknown_variant_is_a_user_error(monkeypatch):
-    monkeypatch.setenv("WATERBENCH_MITSUBA_VARIANT", "llvm_ad_spectral_fancy")
-    with pytest.raises(VariantError, match="not supported"):
-        choose_variant()
-    with pytest.raises(VariantError):
-        choose_variant("nope")
+@pytest.mark.parametrize("name", ENV_BACKEND)
+def test_unknown_backend_is_a_user_error(monkeypatch, name):
+    for other in ENV_BACKEND:
+        monkeypatch.delenv(other, raising=False)
+    monkeypatch.setenv(name, "llvm_ad_spectral_fancy")
+    with pytest.raises(BackendError, match="Mitsuba backend 'llvm_ad_spectral_fancy' is not "
+                                           "supported") as info:
+        choose_backend()
+    assert not isinstance(info.value, VariantError)  # not the real-time technique's error
+    with pytest.raises(BackendError, match="'nope'"):
+        choose_backend("nope")
+
+
+def test_backend_variable_wins_over_the_variant_spelling(monkeypatch):
+    monkeypatch.setenv("WATERBENCH_MITSUBA_BACKEND", "scalar_rgb")
+    monkeypatch.setenv("WATERBENCH_MITSUBA_VARIANT", "nope")
+    assert choose_backend() == "scalar_rgb"
 
 
 def run_cli(args, env_extra=None):
-    env = {k: v for k, v in os.environ.items() if k != "WATERBENCH_MITSUBA_VARIANT"}
+    env = {k: v for k, v in os.environ.items() if k not in ENV_BACKEND}
     env.update(env_extra or {})
     return subprocess.run(WATERBENCH + args, cwd=ROOT, env=env, capture_output=True,
                           text=True, timeout=120)
@@ -81,6 +94,15 @@ def test_too_old_llvm_exits_2_with_one_line(tmp_path):
     lines = done.stderr.strip().splitlines()
     assert done.returncode == 2
     assert len(lines) == 1 and "does not exist" in lines[0] and "libllvm19" in lines[0]
+
+
+def test_unknown_backend_exits_2_with_one_line(tmp_path):
+    done = run_cli(["render", "reference", "--scene", "flat", "--out", str(tmp_path / "o"),
+                    "--size", "8x8", "--quality", "preview"],
+                   {"WATERBENCH_MITSUBA_BACKEND": "cuda_spectral"})
+    assert done.returncode == 2
+    lines = done.stderr.strip().splitlines()
+    assert len(lines) == 1 and "Mitsuba backend 'cuda_spectral'" in lines[0]
 
 
 def test_bad_scene_exits_2_with_one_line(tmp_path):

@@ -5,9 +5,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from reference_scenes import small_pool
 
 from scene.loading import scene_from_dict, to_dict
+from tests.reference.reference_scenes import small_pool
 
 pytestmark = pytest.mark.mitsuba
 
@@ -20,7 +20,7 @@ def glinting_pool():
 
 
 def test_the_views_glint_is_the_mirrored_sun_disk_weighted_by_fresnel():
-    from reference.variant import activate
+    from reference.backend import activate
 
     mi = activate()
     import drjit as dr

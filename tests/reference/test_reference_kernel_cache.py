@@ -6,7 +6,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from reference_scenes import small_pool
+
+from tests.reference.reference_scenes import small_pool
 
 pytestmark = pytest.mark.mitsuba
 
@@ -18,7 +19,7 @@ def jit_hashes(dr) -> list[str]:
 def test_a_gather_is_the_same_kernel_whatever_the_alignment_of_its_array():
     # arrays made from numpy keep numpy's memory, whose alignment changes from run to run;
     # a packet gather (chosen only for 64-byte aligned arrays) made the code depend on it
-    from reference.variant import activate
+    from reference.backend import activate
 
     mi = activate()
     import drjit as dr
@@ -38,7 +39,7 @@ def test_a_gather_is_the_same_kernel_whatever_the_alignment_of_its_array():
 
 
 def test_every_half_and_every_seed_of_the_view_runs_the_same_kernels(wavy_hybrid):
-    from reference.variant import activate
+    from reference.backend import activate
 
     mi = activate()
     import drjit as dr
@@ -63,7 +64,7 @@ def test_every_half_and_every_seed_of_the_view_runs_the_same_kernels(wavy_hybrid
 
 
 def test_the_terms_run_one_kernel_for_any_number_of_lanes(wavy_hybrid):
-    from reference.variant import activate
+    from reference.backend import activate
 
     activate()
     import drjit as dr
@@ -90,7 +91,7 @@ def test_every_kernel_of_a_render_reads_its_arrays_as_aligned(tmp_path, preview_
     # would be compiled the other way in a run where that memory started on 64 bytes
     import dataclasses
 
-    from reference.variant import activate
+    from reference.backend import activate
 
     activate()
     import drjit as dr

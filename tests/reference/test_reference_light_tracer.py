@@ -5,16 +5,16 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from reference_scenes import small_pool
 
 from scene.loading import load_scene
 from scene.optics import fresnel_dielectric
+from tests.reference.reference_scenes import small_pool
 
 pytestmark = pytest.mark.mitsuba
 
 
 def trace(scene, photons, seed=0, texels_per_metre=8.0):
-    from reference.variant import activate
+    from reference.backend import activate
 
     activate()
     from reference.light_tracer import trace_caustics

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from reference_scenes import small_pool
 
 from reference.errors import ReferenceUserError
 from reference.parts import TexelGrid, albedo_texture, receiver_parts, split_mesh
@@ -13,6 +12,7 @@ from scene.geometry import object_mesh
 from scene.loading import load_scene, with_overrides
 from scene.model import SceneObject
 from scene.patterns import albedo_at
+from tests.reference.reference_scenes import small_pool
 
 
 def test_merged_meshes_split_into_one_to_one_uv_parts():
@@ -102,8 +102,8 @@ def test_murky_water_absorbing_more_than_one_per_metre_loads_as_a_medium():
     """Mitsuba reads an "rgb" value as a reflectance in [0, 1], so coefficients above 1/m
     made loading the water's medium raise: they go in as shares of the largest, which is the
     medium's scale, and their product is the scene's absorption."""
+    from reference.backend import activate
     from reference.mitsuba_scene import medium_dict
-    from reference.variant import activate
 
     mi = activate()
     murky = with_overrides(load_scene("pond"), {"water.absorption": [1.5, 0.5, 0.2]})

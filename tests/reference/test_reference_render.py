@@ -49,7 +49,7 @@ def test_render_directory_contract(flat_render):
         assert noise["rms"] >= 0.0
     assert (out / "final.png").stat().st_size > 0
     assert meta["renderer"] == "reference" and meta["size"] == [w, h]
-    for key in ("variant", "quality", "seed", "spp", "photons", "timings", "total_ms",
+    for key in ("backend", "quality", "seed", "spp", "photons", "timings", "total_ms",
                 "versions", "noise", "settings", "scene"):
         assert key in meta
     assert json.loads((out / "meta.json").read_text())["photons"] == meta["photons"]
@@ -144,7 +144,7 @@ def test_shadows_are_binary_for_a_small_sun_and_dark_behind_walls(flat_render):
 
 @pytest.mark.mitsuba
 def test_each_half_asks_the_stratified_sampler_for_a_count_it_takes_whole():
-    from reference.variant import activate
+    from reference.backend import activate
 
     mi = activate()
     from reference.mitsuba_scene import half_samples, multijitter_count

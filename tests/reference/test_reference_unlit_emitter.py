@@ -39,7 +39,7 @@ def floor_and_wall(wall_radiance: float):
     """A diffuse floor (y = 0, |x|, |z| <= 1), a diffuse wall at x = 1 facing it whose area
     emitter has a 4 x 4 bitmap of ``wall_radiance`` (the reference's emission texture), and a
     small water quad out of the way; returns (scene, water shape)."""
-    from reference.variant import activate
+    from reference.backend import activate
 
     mi = activate()
     from reference.mitsuba_scene import bitmap
@@ -64,7 +64,7 @@ def floor_and_wall(wall_radiance: float):
 
 @pytest.mark.parametrize("wall_radiance", [0.0, 0.7])
 def test_a_vertex_on_an_emitter_with_an_all_zero_texture_is_finite(wall_radiance):
-    from reference.variant import activate
+    from reference.backend import activate
 
     mi = activate()
     import drjit as dr
@@ -101,7 +101,7 @@ def test_a_vertex_on_an_emitter_with_an_all_zero_texture_is_finite(wall_radiance
 
 
 def test_paths_off_a_floor_beside_an_unlit_emitter_are_finite():
-    from reference.variant import activate
+    from reference.backend import activate
 
     mi = activate()
     import drjit as dr

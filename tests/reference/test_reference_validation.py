@@ -7,9 +7,9 @@ import dataclasses
 
 import numpy as np
 import pytest
-from reference_scenes import small_pool
 
 from scene.images import read_exr
+from tests.reference.reference_scenes import small_pool
 
 pytestmark = [pytest.mark.mitsuba, pytest.mark.slow]
 

@@ -8,10 +8,10 @@ import dataclasses
 
 import numpy as np
 import pytest
-from reference_scenes import small_pool
 
 from scene.loading import load_scene
 from scene.optics import fresnel_dielectric, reflect, refract, sun_disk_mean_cosine
+from tests.reference.reference_scenes import small_pool
 
 pytestmark = pytest.mark.mitsuba
 
@@ -25,7 +25,7 @@ def to_np(v) -> np.ndarray:
 
 
 def test_interface_is_scene_optics_on_both_sides_and_past_the_critical_angle():
-    from reference.variant import activate
+    from reference.backend import activate
 
     mi = activate()
     from reference.dielectric import interface
@@ -52,7 +52,7 @@ def test_interface_is_scene_optics_on_both_sides_and_past_the_critical_angle():
 @pytest.mark.slow
 def test_water_path_renders_the_volpath_image_with_less_noise_on_the_water(wavy_hybrid,
                                                                             preview_quality):
-    from reference.variant import activate
+    from reference.backend import activate
 
     mi = activate()
     from reference.water_path import WaterPathIntegrator
@@ -79,7 +79,7 @@ def test_water_path_renders_the_volpath_image_with_less_noise_on_the_water(wavy_
 
 
 def test_locate_is_the_vertical_hit_and_steep_rays_never_meet_the_water_again():
-    from reference.variant import activate
+    from reference.backend import activate
 
     mi = activate()
     from reference.mitsuba_scene import build_scene
@@ -130,7 +130,7 @@ def test_locate_is_the_vertical_hit_and_steep_rays_never_meet_the_water_again():
 
 
 def test_a_large_sun_delivers_its_irradiance_to_open_ground_and_to_the_water():
-    from reference.variant import activate
+    from reference.backend import activate
 
     activate()
     from reference.direct_light import direct_irradiance
@@ -163,7 +163,7 @@ def test_roulette_keeps_paths_that_still_carry_light_and_changes_no_mean(wavy_hy
     roulette on the bare weight (both unbiased), and less noise, because a path under the
     water that keeps a fair share of its pixel's radiance is no longer killed and re-weighted
     by its own small weight."""
-    from reference.variant import activate
+    from reference.backend import activate
 
     mi = activate()
     import drjit as dr

@@ -1,13 +1,15 @@
-"""Choose and activate the Mitsuba variant, and find a libLLVM that Dr.Jit can use.
+"""Choose and activate the Mitsuba backend, and find a libLLVM that Dr.Jit can use.
 
-Order: ``WATERBENCH_MITSUBA_VARIANT`` (or the ``variant`` argument) when given, else
-``cuda_ad_rgb`` where a CUDA device exists, else ``llvm_ad_rgb``, else ``scalar_rgb``. The LLVM
-back end needs libLLVM >= 16 (LLVM 15 aborts Dr.Jit's JIT with "Cannot select"; Debian's
-``libllvm19`` works); ``DRJIT_LIBLLVM_PATH`` is set to it *before* drjit is imported, unless
-the user has set it already. Example::
+A backend is one of Mitsuba's builds of its renderer (Mitsuba calls them variants):
+``cuda_ad_rgb``, ``llvm_ad_rgb`` or ``scalar_rgb``. Order: ``WATERBENCH_MITSUBA_BACKEND`` (or
+``WATERBENCH_MITSUBA_VARIANT``, or the ``backend`` argument) when given, else ``cuda_ad_rgb``
+where a CUDA device exists, else ``llvm_ad_rgb``, else ``scalar_rgb``. The LLVM back end needs
+libLLVM >= 16 (LLVM 15 aborts Dr.Jit's JIT with "Cannot select"; Debian's ``libllvm19``
+works); ``DRJIT_LIBLLVM_PATH`` is set to it *before* drjit is imported, unless the user has set
+it already. Example::
 
-    from reference.variant import activate
-    mi = activate()            # the mitsuba module, variant set (cached per process)
+    from reference.backend import activate
+    mi = activate()            # the mitsuba module, backend set (cached per process)
 """
 
 from __future__ import annotations
@@ -17,9 +19,9 @@ import os
 import re
 from pathlib import Path
 
-from reference.errors import LLVMError, VariantError
+from reference.errors import BackendError, LLVMError
 
-ENV_VARIANT = "WATERBENCH_MITSUBA_VARIANT"
+ENV_BACKEND = ("WATERBENCH_MITSUBA_BACKEND", "WATERBENCH_MITSUBA_VARIANT")  # first set wins
 MIN_LLVM_MAJOR = 16
 SUPPORTED = ("cuda_ad_rgb", "llvm_ad_rgb", "scalar_rgb")
 LLVM_GLOBS = ("/usr/lib/x86_64-linux-gnu/libLLVM*.so*", "/usr/lib/aarch64-linux-gnu/libLLVM*.so*",
@@ -27,7 +29,7 @@ LLVM_GLOBS = ("/usr/lib/x86_64-linux-gnu/libLLVM*.so*", "/usr/lib/aarch64-linux-
               "/usr/lib64/libLLVM*.so*")
 INSTALL_HINT = "install Debian's libllvm19 (apt-get install libllvm19)"
 
-_active: str | None = None
+_active_backend: str | None = None
 
 
 def llvm_major(path: str) -> int | None:
@@ -81,12 +83,17 @@ def _cuda_available() -> bool:
     return bool(dr.has_backend(dr.JitBackend.CUDA))
 
 
-def choose_variant(requested: str | None = None) -> str:
-    """The variant name to use (no Mitsuba state is changed)."""
-    requested = requested or os.environ.get(ENV_VARIANT) or None
+def requested_backend() -> str | None:
+    """The backend named by the environment (``ENV_BACKEND``), or None."""
+    return next((os.environ[name] for name in ENV_BACKEND if os.environ.get(name)), None)
+
+
+def choose_backend(requested: str | None = None) -> str:
+    """The Mitsuba backend to use (no Mitsuba state is changed)."""
+    requested = requested or requested_backend()
     if requested:
         if requested not in SUPPORTED:
-            raise VariantError(f"Mitsuba variant {requested!r} is not supported; "
+            raise BackendError(f"Mitsuba backend {requested!r} is not supported; "
                                f"use one of {', '.join(SUPPORTED)}")
         if requested == "llvm_ad_rgb":
             prepare_llvm()
@@ -105,35 +112,37 @@ def choose_variant(requested: str | None = None) -> str:
 
 
 def activate(requested: str | None = None):
-    """Set the Mitsuba variant once per process and return the ``mitsuba`` module.
+    """Set the Mitsuba backend once per process and return the ``mitsuba`` module.
 
     The reference's tracers are vectorised, so ``scalar_rgb`` is refused with a clear line.
     """
-    global _active
-    name = choose_variant(requested) if (_active is None or requested) else _active
+    global _active_backend
+    name = (choose_backend(requested) if (_active_backend is None or requested)
+            else _active_backend)
     if name == "scalar_rgb":
-        raise VariantError(f"the reference needs a vectorised Mitsuba variant (llvm_ad_rgb or "
+        raise BackendError(f"the reference needs a vectorised Mitsuba backend (llvm_ad_rgb or "
                            f"cuda_ad_rgb), and only scalar_rgb is usable here; {INSTALL_HINT}")
     import mitsuba as mi
 
-    if name not in mi.variants():
-        raise VariantError(f"this Mitsuba build has no variant {name!r}")
+    built = mi.variants()
+    if name not in built:
+        raise BackendError(f"this Mitsuba build has no backend {name!r}; it has "
+                           f"{', '.join(built)}")
     if mi.variant() != name:
         mi.set_variant(name)
     stable_kernels()
-    _active = name
+    _active_backend = name
     return mi
 
 
 def stable_kernels() -> None:
     """Make a kernel's code, hence its hash in Dr.Jit's on-disk kernel cache, the same in every
-    process. Dr.Jit turns a gather of 2, 4 or 8 neighbouring values into one packet load only
-    when the source array is 64-byte aligned, and arrays made from numpy keep numpy's memory,
-    whose alignment changes from run to run: the same render then compiled different code in
-    every process (about a second per kernel, seven kernels per reference). Separate gathers
-    are as fast here (same timings with and without packets) and always the same code; plain
-    loads depend on the alignment too, which ``reference.arrays`` fixes. Dr.Jit's flags are
-    per thread: this holds in the thread that called ``activate``."""
+    process, so that a process reuses the kernels an earlier one compiled. Dr.Jit turns a
+    gather of 2, 4 or 8 neighbouring values into one packet load only when the source array is
+    64-byte aligned, and arrays made from numpy keep numpy's memory, whose alignment changes
+    from run to run; with packet loads off every gather compiles to the same code. Plain loads
+    depend on the alignment too, which ``reference.arrays`` fixes. Dr.Jit's flags are per
+    thread: this holds in the thread that called ``activate``."""
     import drjit as dr
 
     dr.set_flag(dr.JitFlag.PacketOps, False)
