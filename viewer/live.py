@@ -13,8 +13,9 @@ each of ``VIEWS``:
 - ``fresnel``, ``absorption`` (RGB), ``caustics``, ``shadows``: the buffers divided by the
   effect's ``value_range`` and clamped, in grey, as the study's crops figure shows them;
 - ``caustic_map``: the light-space caustic texture itself, refracted direction x and z mapped
-  from [-1, 1] to red and green, water coverage in blue (with ``area_ratio`` caustics, which
-  draw no caustic map, the photon irradiance map E / E_sun over 4, in grey); ``shadow_map``:
+  from [-1, 1] to red and green, water coverage in blue (where no chosen variant needs the
+  caustic map and one needs the photon map, as ``area_ratio`` caustics do, the photon
+  irradiance map E / E_sun over 4, in grey; ``realtime.variants.NEEDS``); ``shadow_map``:
   the sun's depth texture in grey. Both are resampled (nearest texel) to the view's size;
 - ``wireframe``: ``final`` with the displaced water's triangle edges blended over it.
 
@@ -37,11 +38,13 @@ import dataclasses
 
 import numpy as np
 
-from realtime.passes.photon_caustics import VARIANTS as PHOTON_VARIANTS
+from realtime.glsl import preprocess
+from realtime.gpu_scene import set_uniforms
+from realtime.passes.base import water_stages
 from realtime.pipeline import Pipeline, read_texture
 from realtime.presets import preset_names, resolve_preset
 from realtime.render import check_finite, check_size, choose_geometry, effect_buffers
-from realtime.variants import resolve_variants
+from realtime.variants import resolve_variants, variant_needs
 from scene.images import tonemap
 
 VIEWS: tuple[str, ...] = ("final", "reflection", "refraction", "fresnel", "absorption",
@@ -150,7 +153,8 @@ class LiveView:
         return np.ascontiguousarray(shown, dtype=np.float32)
 
     def _caustic_map_display(self, textures) -> np.ndarray:
-        if self.variants["caustics"] in PHOTON_VARIANTS:
+        needs = variant_needs(self.variants)
+        if "caustic_map" not in needs and "photon_map" in needs:
             irradiance = read_texture(textures["photon_irradiance"])[..., 0]
             return grey(np.clip(irradiance / PHOTON_MAP_RANGE, 0.0, 1.0))
         texels = read_texture(textures["caustic_map"])
@@ -163,10 +167,6 @@ class LiveView:
         """Draw the final image's copy with the displaced water's edges over it, hidden edges
         removed by the water depth pass's depth; returns the texture."""
         import moderngl
-
-        from realtime.glsl import preprocess
-        from realtime.gpu_scene import set_uniforms
-        from realtime.passes.base import water_stages
 
         frame = self.pipeline.frame
         if self._wire is None or self._wire[3] is not self.pipeline:

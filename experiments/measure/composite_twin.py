@@ -6,9 +6,11 @@ The final pass (``realtime/shaders/final_water.frag.glsl``) shades a water pixel
 
 where ``compose_water`` comes from ``variants/composite/<name>.glsl`` and ``apply_murk`` from
 ``variants/absorption/<name>.glsl``; a pixel without water keeps the solid seen straight
-through it. Each shader function has its numpy twin below, in a table keyed by variant name;
-``tests/experiments/test_composite_twin.py`` holds every table entry to its shader and fails
-for a variant file that has no twin here.
+through it. The shader functions' numpy twins are below, in one table per effect keyed by twin
+name; which twin a variant uses is the ``//! twin:`` line of its GLSL file
+(``realtime.variants``), so variants that share a formula share a twin. A variant that declares
+no twin, or one not in the table, raises ``NoTwinError``;
+``tests/experiments/test_composite_twin.py`` holds every shipped variant's twin to its shader.
 
 All functions take plain arrays: reflection, refraction (H, W, 3) radiance; reflectance R
 (H, W) or (H, W, 1); transmittance T (H, W), (H, W, 1) or (H, W, 3); water mask (H, W).
@@ -23,9 +25,13 @@ from __future__ import annotations
 
 import numpy as np
 
+from realtime.errors import VariantError
+from realtime.variants import variant as variant_declaration
+
 
 class NoTwinError(KeyError):
-    """A composite or absorption variant whose shader function has no numpy twin."""
+    """A composite or absorption variant whose shader function has no numpy twin (or no such
+    variant)."""
 
 
 def _mix(x, y, a):
@@ -34,34 +40,28 @@ def _mix(x, y, a):
 
 
 def _murk_to_colour(refraction, transmittance, water_colour):
-    # variants/absorption/seed.glsl: refraction * T + water_colour * (1 - T)
+    # apply_murk of twin murk_to_colour: refraction * T + water_colour * (1 - T)
     return refraction * transmittance + water_colour * (1.0 - transmittance)
 
 
 def _murk_multiply(refraction, transmittance, water_colour):
-    # variants/absorption/beer_lambert.glsl: refraction * T (no in-scattered colour)
+    # apply_murk of twin murk_multiply: refraction * T (no in-scattered colour)
     return refraction * transmittance
 
 
 def _compose_mix(reflection, murky_refraction, reflectance, ior):
-    # variants/composite/seed.glsl: mix(murky_refraction, reflection, R)
+    # compose_water of twin mix: mix(murky_refraction, reflection, R)
     return _mix(murky_refraction, reflection, reflectance)
 
 
 def _compose_physical(reflection, murky_refraction, reflectance, ior):
-    # variants/composite/physical.glsl: R reflection + (1 - R) murky / eta^2
+    # compose_water of twin physical: R reflection + (1 - R) murky / eta^2
     return reflectance * reflection + (1.0 - reflectance) * murky_refraction / (ior * ior)
 
 
-APPLY_MURK = {
-    "seed": _murk_to_colour,
-    "linear_depth": _murk_to_colour,
-    "beer_lambert": _murk_multiply,
-    "beer_lambert_refracted": _murk_multiply,
-}
-COMPOSE_WATER = {
-    "seed": _compose_mix,
-    "physical": _compose_physical,
+TWINS = {  # effect -> twin name -> the numpy function of the shader's
+    "absorption": {"murk_to_colour": _murk_to_colour, "murk_multiply": _murk_multiply},
+    "composite": {"mix": _compose_mix, "physical": _compose_physical},
 }
 
 
@@ -71,17 +71,27 @@ def _channel(array) -> np.ndarray:
     return array[..., None] if array.ndim == 2 else array
 
 
-def _lookup(table: dict, kind: str, name: str):
-    if name not in table:
-        raise NoTwinError(f"the {kind} variant {name!r} has no numpy twin in "
-                          f"experiments/measure/composite_twin.py "
-                          f"(twins: {', '.join(sorted(table))})")
-    return table[name]
+def twin_of(effect: str, name: str):
+    """The numpy function of one absorption or composite variant, as its GLSL file names it."""
+    try:
+        declared = variant_declaration(effect, name)
+    except VariantError as error:
+        raise NoTwinError(f"the {effect} variant {name!r} has no numpy twin: {error}") from None
+    table = TWINS[effect]
+    if declared.twin is None:
+        raise NoTwinError(f"the {effect} variant {name!r} declares no numpy twin: add "
+                          f"'//! twin: <name>' to {declared.path} "
+                          f"(twins: {', '.join(table)})")
+    if declared.twin not in table:
+        raise NoTwinError(f"the {effect} variant {name!r} declares the twin "
+                          f"{declared.twin!r}, which experiments/measure/composite_twin.py "
+                          f"does not have (twins: {', '.join(table)})")
+    return table[declared.twin]
 
 
 def apply_murk(refraction, transmittance, water_colour, variant: str = "seed") -> np.ndarray:
     """The murky refraction of ``variants/absorption/<variant>.glsl``."""
-    function = _lookup(APPLY_MURK, "absorption", variant)
+    function = twin_of("absorption", variant)
     return function(_channel(refraction), _channel(transmittance),
                     np.asarray(water_colour, np.float64).reshape(1, 1, 3))
 
@@ -89,7 +99,7 @@ def apply_murk(refraction, transmittance, water_colour, variant: str = "seed") -
 def compose_water(reflection, murky_refraction, reflectance, variant: str = "seed", *,
                   ior: float) -> np.ndarray:
     """The water colour of ``variants/composite/<variant>.glsl``; ``ior`` is the water's."""
-    function = _lookup(COMPOSE_WATER, "composite", variant)
+    function = twin_of("composite", variant)
     return function(_channel(reflection), _channel(murky_refraction), _channel(reflectance),
                     float(ior))
 

@@ -3,7 +3,8 @@ the small helpers to allocate targets and bind inputs.
 
 A pass is a class with ``name``, ``reads`` and ``writes`` (texture names in ``frame.textures``),
 ``setup(frame)`` allocating what it writes (once per pipeline) and ``run(frame)`` drawing; a
-pass that only some variants need says so in ``used(variants)``.
+pass that only some variants need says so in ``used(variants)``, from the needs the chosen
+variants declare (``realtime.variants.pipeline_needs``).
 Water is drawn by ``water_stages(frame)``: the grid vertex shader or the tessellation stages.
 """
 

@@ -7,14 +7,17 @@ displaced grid (``caustic_trace.frag.glsl``), which finds the point the rasteris
 would keep without rasterising the grid's triangles (a texel or two each, whose set-up is most
 of a software rasteriser's work). On the tessellation path the displaced water is rasterised
 first, keeping only the surface point each texel sees; a full-screen draw then refracts
-sunlight at those points, once per texel."""
+sunlight at those points, once per texel.
+
+The map is drawn only for variants that declare the need ``caustic_map`` (the seed caustics;
+``realtime.variants``); otherwise the pass allocates it and leaves it undrawn."""
 
 from __future__ import annotations
 
 from realtime.gpu_scene import set_uniforms
 from realtime.passes.base import Frame, Pass, float_target, water_stages
-from realtime.passes.photon_caustics import VARIANTS as PHOTON_VARIANTS
 from realtime.passes.water_trace import bind_water_grid, traces_water
+from realtime.variants import pipeline_needs
 
 
 class CausticMapPass(Pass):
@@ -25,6 +28,7 @@ class CausticMapPass(Pass):
     def setup(self, frame: Frame) -> None:
         n = frame.gpu.scene.realtime.caustic_map_size
         ctx = frame.ctx
+        self.draws = pipeline_needs(frame.variants, "caustic_map")
         caustic_map = frame.textures["caustic_map"] = float_target(frame, (n, n))
         self.map_fbo = frame.keep(ctx.framebuffer(color_attachments=[caustic_map]))
         if traces_water(frame):
@@ -43,8 +47,8 @@ class CausticMapPass(Pass):
     def run(self, frame: Frame) -> None:
         import moderngl
 
-        if frame.variants["caustics"] in PHOTON_VARIANTS:
-            return  # those variants light receivers from the photon map instead
+        if not self.draws:
+            return  # no chosen variant reads the map (e.g. caustics from the photon map)
         ctx = frame.ctx
         if traces_water(frame):
             self.map_fbo.use()

@@ -1,15 +1,16 @@
-"""Pass 2b, photon caustics (only with the ``area_ratio`` caustics variant): the refracted
-photon grid. Writes the photon map, an orthographic view of the solids under water along the
-direction still water refracts sunlight into: their depth (``photon_depth``) and the sun's
-irradiance that reaches them through the water (``photon_irradiance``, E / E_sun per unit
-area of the map's plane).
+"""Pass 2b, photon caustics (only with a variant that declares the need ``photon_map``, the
+``area_ratio`` caustics; ``realtime.variants``): the refracted photon grid. Writes the photon
+map, an orthographic view of the solids under water along the direction still water refracts
+sunlight into: their depth (``photon_depth``) and the sun's irradiance that reaches them
+through the water (``photon_irradiance``, E / E_sun per unit area of the map's plane).
 
 Three draws: the solids' depth under the water level; one photon per vertex of a
 ``realtime.photon_grid``^2 grid over the pool, refracted at the displaced surface and marched
 through that depth to its receiver (one fragment per photon, ``photon_trace.frag.glsl``, which
 writes the photon buffer); the grid's triangles drawn at their
 receivers with additive blending, each spreading the flux it received over the area it covers
-(``photon_splat.frag.glsl``). A pipeline with any other caustics variant has no such pass."""
+(``photon_splat.frag.glsl``). A pipeline whose variants do not need the photon map has no such
+pass."""
 
 from __future__ import annotations
 
@@ -22,9 +23,9 @@ from realtime.gpu_scene import (
 )
 from realtime.passes.base import SOLID_STAGES, Frame, Pass, depth_target, float_target
 from realtime.transforms import box_corners, sun_matrices
+from realtime.variants import pipeline_needs
 from scene.optics import refract
 
-VARIANTS = ("area_ratio",)  # the caustics variants that read the photon map
 SPLAT_ATTRIBUTES = ("in_receiver", "in_source", "in_flux")  # the photon buffer's 9 floats
 PHOTONS_BINDING, GRID_BINDING = 0, 1  # as photon_trace.frag.glsl declares them
 
@@ -53,7 +54,7 @@ class PhotonCausticsPass(Pass):
 
     @classmethod
     def used(cls, variants: dict[str, str]) -> bool:
-        return variants["caustics"] in VARIANTS
+        return pipeline_needs(variants, "photon_map")
 
     def setup(self, frame: Frame) -> None:
         import moderngl

@@ -1,6 +1,7 @@
-"""Pass 0, trapped light (only with a trapping variant other than ``seed``): the irradiance that
-the still surface sends back down onto the pool's floor and walls, solved once per scene in
-numpy (``realtime.trapping``) and uploaded as one small float texture. The floor's patches come
+"""Pass 0, trapped light (only with a variant that declares the need ``trapped_light``, the
+``enclosure`` trapping; ``realtime.variants``): the irradiance that the still surface sends
+back down onto the pool's floor and walls, solved once per scene in numpy
+(``realtime.trapping``) and uploaded as one small float texture. The floor's patches come
 first, then those of the -x, +x, -z and +z walls, each block row by row; ``trapped_block``
 says where each block starts and how many rows and columns it has.
 
@@ -12,7 +13,8 @@ from __future__ import annotations
 import numpy as np
 
 from realtime.passes.base import Frame, Pass
-from realtime.variants import SEED
+from realtime.trapping import trapped_light
+from realtime.variants import pipeline_needs
 
 
 def trapped_light_atlas(light) -> tuple[np.ndarray, np.ndarray]:
@@ -36,12 +38,10 @@ class TrappedLightPass(Pass):
 
     @classmethod
     def used(cls, variants: dict[str, str]) -> bool:
-        return variants.get("trapping", SEED) != SEED
+        return pipeline_needs(variants, "trapped_light")
 
     def setup(self, frame: Frame) -> None:
         import moderngl
-
-        from realtime.trapping import trapped_light
 
         scene = frame.gpu.scene
         light = trapped_light(scene)

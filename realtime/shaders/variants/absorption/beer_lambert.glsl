@@ -1,3 +1,4 @@
+//! twin: murk_multiply
 // Beer-Lambert transmittance exp(-sigma_a l) along the (unrefracted) view ray below the
 // surface, from the linearised depth buffers; no in-scattered water colour.
 uniform vec3 water_absorption;

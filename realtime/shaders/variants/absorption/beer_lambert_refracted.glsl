@@ -1,3 +1,4 @@
+//! twin: murk_multiply
 // Beer-Lambert transmittance along the refracted path: T = exp(-sigma_a l), l the length of
 // the exact Snell ray in the water from the surface point p to the solid it meets, found by
 // the screen-space march of lib/refracted_ray.glsl (the same hit as refraction `raymarch`,

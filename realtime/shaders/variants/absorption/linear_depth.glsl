@@ -1,3 +1,4 @@
+//! twin: murk_to_colour
 // The report's murk on depths linearised to metres: d = (depth difference / murk_depth)^
 // murk_power, the depth difference taken along the camera axis between the water and the solid
 // behind it, and the murky refraction = refraction (1 - d) + water colour d. Unlike the raw

@@ -1,3 +1,4 @@
+//! twin: murk_to_colour
 // The report's murk, read literally: the two depth buffers are compared as they are stored,
 // since "a simple subtraction is not possible" on non-linear values; each is raised to a power,
 // then they are subtracted and scaled:

@@ -1,3 +1,4 @@
+//! needs: photon_map
 // Area-ratio caustics: the refracted photon grid (as in Evan Wallace's WebGL water). A grid
 // over the pool, displaced by the wave model, is seen from the sun; at every vertex sunlight
 // refracts by Snell's law into the water, keeping the exact Fresnel transmission 1 - F, and

@@ -1,3 +1,4 @@
+//! needs: caustic_map
 // The report's caustic map. Each texel of the map holds the refracted light direction T (x, z;
 // y < 0 implied) and the height of the water point W the sun sees there (W lies on the texel's
 // sun ray, so W = its still-water point + (W.y - level) / sun.y * sun). A receiver p is projected into the

@@ -1,3 +1,4 @@
+//! twin: physical
 // The radiance that leaves the surface towards the eye: R L_reflected + (1 - R) L_water / eta^2,
 // with R from the Fresnel variant in use (the report's dot-product factor, Schlick or exact).
 //

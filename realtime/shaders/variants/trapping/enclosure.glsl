@@ -1,3 +1,4 @@
+//! needs: trapped_light
 // Light trapped under the surface. What a receiver under water sends up comes back down where
 // it meets the surface past the critical angle (all of it) or below it (the Fresnel part): a
 // floor of albedo a under an endless calm surface gets E_0 / (1 - a r_i), r_i = 0.475 for
