@@ -1,56 +1,31 @@
-"""The ``waterbench`` command line: one Typer app, its groups filled by one module each.
+"""The ``waterbench`` command line: one Typer app per module, joined here.
 
-Every error a user can cause (``scene.errors.UserError`` and its subclasses) is printed as one
-line on stderr with exit status 2; an interruption exits 130 after what was finished is kept.
+The top-level commands (``scenes``, ``compare``, ``video``, ``tune``, ``view``) are each their
+module's Typer app added without a name, which puts its command at the top level; the groups
+(``scene``, ``render``, ``bench``, ``validate``, ``study``) are their modules' apps added under
+their names. Every error a user can cause (``scene.errors.UserError`` and its subclasses) is
+printed as one line on stderr with exit status 2; an interruption exits 130 after what was
+finished is kept.
 """
 
 from __future__ import annotations
 
 import sys
 
-import click
 import typer
 
 from scene.errors import UserError
+from waterbench import bench, compare, render, scenes, study, tune, validate, video, view
 
 app = typer.Typer(no_args_is_help=True, add_completion=False, pretty_exceptions_enable=False,
                   help="Measure real-time water optics against a physically based reference.")
-scene_app = typer.Typer(no_args_is_help=True, help="Check and show scene files.")
-render_app = typer.Typer(no_args_is_help=True, help="Render a scene with one renderer.")
-bench_app = typer.Typer(no_args_is_help=True, help="Print speed benchmarks.")
-validate_app = typer.Typer(no_args_is_help=True, help="Check a renderer against ground truth.")
-study_app = typer.Typer(no_args_is_help=True, help="Run error studies and make figures.")
-for group, name in ((scene_app, "scene"), (render_app, "render"), (bench_app, "bench"),
-                    (validate_app, "validate"), (study_app, "study")):
-    app.add_typer(group, name=name)
-
-
-def _register_commands() -> None:
-    from waterbench import (
-        commands_compare,
-        commands_scene,
-        commands_tune,
-        commands_video,
-        commands_view,
-    )
-
-    commands_scene.register(app, scene_app)
-    commands_compare.register(app)
-    commands_video.register(app)
-    commands_tune.register(app)
-    commands_view.register(app)
-    for module_name in ("commands_realtime", "commands_reference", "commands_study"):
-        try:
-            module = __import__(f"waterbench.{module_name}", fromlist=["register"])
-        except ModuleNotFoundError as error:
-            if error.name != f"waterbench.{module_name}":
-                raise
-            continue
-        module.register(render=render_app, bench=bench_app, validate=validate_app,
-                        study=study_app)
-
-
-_register_commands()
+TOP_LEVEL = (scenes.listing_app, compare.app, video.app, tune.app, view.app)
+GROUPS = {"scene": scenes.app, "render": render.app, "bench": bench.app,
+          "validate": validate.app, "study": study.app}
+for command_app in TOP_LEVEL:
+    app.add_typer(command_app)
+for group_name, group_app in GROUPS.items():
+    app.add_typer(group_app, name=group_name)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -59,14 +34,14 @@ def main(argv: list[str] | None = None) -> int:
     except UserError as error:
         print(f"waterbench: error: {error}", file=sys.stderr)
         return 2
-    except click.exceptions.Exit as done:
+    except typer.Exit as done:
         return done.exit_code
-    except click.exceptions.Abort:
+    except typer.Abort:
         print("waterbench: interrupted", file=sys.stderr)
         return 130
-    except click.ClickException as error:
+    except typer.TyperException as error:  # a usage error (typer's own copy of click's)
         error.show()
-        return 2
+        return error.exit_code
     except KeyboardInterrupt:
         print("waterbench: interrupted; finished work is kept", file=sys.stderr)
         return 130

@@ -40,6 +40,11 @@ from experiments.measure.metrics import METRICS, MetricInputError, resolved
 from experiments.measure.render_dirs import SizeMismatch, check_same_size
 from experiments.report.tables import format_number
 from scene.errors import UserError
+from scene.files import read_json
+from scene.loading import load_scene, with_overrides
+from waterbench.overrides import parse_sets
+
+app = typer.Typer()  # its one command joins the top level: `waterbench compare`
 
 HEADER = ("effect", "metric", "score", "noise floor", "resolved", "better")
 
@@ -120,10 +125,6 @@ def compare_render_dirs(rt_dir, ref_dir, effects=(), noise_dir=None) -> list[dic
 
 def check_sets(items, dirs) -> dict:
     """``--set`` on compare: each render directory's recorded scene must have the values."""
-    from scene.images import read_json
-    from scene.loading import load_scene, with_overrides
-    from waterbench.overrides import parse_sets
-
     wanted = parse_sets(items)
     for directory in dirs:
         meta = Path(directory) / "meta.json"
@@ -169,30 +170,29 @@ def to_json(rows: list[dict], rt_dir, ref_dir, noise_dir=None) -> str:
                        "scores": scores}, indent=2, allow_nan=False)
 
 
-def register(app: typer.Typer) -> None:
-    @app.command("compare")
-    def compare(
-        rt_dir: Path = typer.Argument(..., help="real-time render directory"),
-        ref_dir: Path = typer.Argument(..., help="reference render directory"),
-        effect: list[str] = typer.Option([], "--effect", help="effect to compare, repeatable "
-                                                              "(default: every one both hold)"),
-        noise: Path = typer.Option(None, "--noise",
-                                   help="a second reference seed: adds the noise floor"),
-        as_json: bool = typer.Option(False, "--json", help="print JSON instead of a table"),
-        sets: list[str] = typer.Option([], "--set", metavar="KEY=VALUE",
-                                       help="check that every directory was rendered with this "
-                                            "scene value (renders nothing); repeatable"),
-    ) -> None:
-        """Per-effect scores of a real-time render against a reference render."""
-        for directory, role in ((rt_dir, "RT_DIR"), (ref_dir, "REF_DIR"), (noise, "--noise")):
-            if directory is not None:
-                check_render_dir(directory, role)
-        checked = check_sets(sets, [d for d in (rt_dir, ref_dir, noise) if d is not None]) \
-            if sets else {}  # before any score is computed
-        rows = compare_render_dirs(rt_dir, ref_dir, effect, noise)
-        if as_json:
-            data = json.loads(to_json(rows, rt_dir, ref_dir, noise))
-            data["set"] = checked
-            typer.echo(json.dumps(data, indent=2, allow_nan=False, default=str))
-        else:
-            typer.echo(format_table(rows))
+@app.command("compare")
+def compare(
+    rt_dir: Path = typer.Argument(..., help="real-time render directory"),
+    ref_dir: Path = typer.Argument(..., help="reference render directory"),
+    effect: list[str] = typer.Option([], "--effect", help="effect to compare, repeatable "
+                                                          "(default: every one both hold)"),
+    noise: Path = typer.Option(None, "--noise",
+                               help="a second reference seed: adds the noise floor"),
+    as_json: bool = typer.Option(False, "--json", help="print JSON instead of a table"),
+    sets: list[str] = typer.Option([], "--set", metavar="KEY=VALUE",
+                                   help="check that every directory was rendered with this "
+                                        "scene value (renders nothing); repeatable"),
+) -> None:
+    """Per-effect scores of a real-time render against a reference render."""
+    for directory, role in ((rt_dir, "RT_DIR"), (ref_dir, "REF_DIR"), (noise, "--noise")):
+        if directory is not None:
+            check_render_dir(directory, role)
+    checked = check_sets(sets, [d for d in (rt_dir, ref_dir, noise) if d is not None]) \
+        if sets else {}  # before any score is computed
+    rows = compare_render_dirs(rt_dir, ref_dir, effect, noise)
+    if as_json:
+        data = json.loads(to_json(rows, rt_dir, ref_dir, noise))
+        data["set"] = checked
+        typer.echo(json.dumps(data, indent=2, allow_nan=False, default=str))
+    else:
+        typer.echo(format_table(rows))
