@@ -5,6 +5,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+from tests import import_graph
+
 ROOT = Path(__file__).resolve().parent.parent
 
 
@@ -24,23 +26,73 @@ def test_scene_package_imports_no_renderer():
     assert result.returncode == 0, result.stdout + result.stderr
 
 
-def _imported_packages(package: str) -> set[str]:
-    import ast
+# What each room may import, besides itself and the standard library: imports point only down,
+# from the command line through the report, the study and its runs to the measures, the
+# renderers and the scene. Siblings (the two renderers; the report and the viewer) never import
+# each other.
+_BELOW_MEASURE = {"scene", "realtime", "reference"}
+MAY_IMPORT = {
+    "scene": set(),
+    "realtime": {"scene"},
+    "reference": {"scene"},
+    "experiments": set(),
+    "experiments.measure": _BELOW_MEASURE,
+    "experiments.runs": _BELOW_MEASURE | {"experiments.measure"},
+    "experiments.study": _BELOW_MEASURE | {"experiments.measure", "experiments.runs"},
+    "experiments.report": _BELOW_MEASURE | {"experiments.measure", "experiments.runs",
+                                            "experiments.study"},
+    "viewer": _BELOW_MEASURE | {"experiments.measure", "experiments.runs"},
+}
+MAY_IMPORT["waterbench"] = set(MAY_IMPORT)
+ROOMS = tuple(MAY_IMPORT)
+# Third-party packages a room must not load: the scene is renderer-free, and each renderer
+# leaves the other's library alone.
+NEVER_LOADS = {"scene": {"moderngl", "mitsuba", "drjit"}, "realtime": {"mitsuba", "drjit"},
+               "reference": {"moderngl"}}
 
-    found = set()
-    for path in (ROOT / package).rglob("*.py"):
-        for node in ast.walk(ast.parse(path.read_text())):
-            if isinstance(node, ast.Import):
-                found |= {alias.name.split(".")[0] for alias in node.names}
-            elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
-                found.add(node.module.split(".")[0])
-    return found
+
+def test_every_first_party_module_lives_in_a_room():
+    homeless = [m for m in import_graph.modules(ROOT) if import_graph.room(m, ROOMS) is None]
+    assert not homeless
 
 
-def test_dependency_rule():
-    forbidden = {"scene": {"realtime", "reference", "experiments", "moderngl", "mitsuba",
-                           "drjit"},
-                 "realtime": {"reference", "experiments", "mitsuba", "drjit"},
-                 "reference": {"realtime", "experiments", "moderngl"}}
-    for package, bad in forbidden.items():
-        assert not (_imported_packages(package) & bad), package
+def test_no_import_circles():
+    assert import_graph.cycles(import_graph.imports(ROOT)) == []
+
+
+def test_imports_point_only_down():
+    wrong = []
+    for edge in import_graph.imports(ROOT):
+        home = import_graph.room(edge.importer, ROOMS)
+        if edge.first_party:
+            there = import_graph.room(edge.imported, ROOMS)
+            allowed = MAY_IMPORT[home] | {home}
+            if there not in allowed:
+                wrong.append(f"{edge.importer}:{edge.line} imports {edge.imported}")
+        elif edge.imported.split(".")[0] in NEVER_LOADS.get(home.split(".")[0], ()):
+            wrong.append(f"{edge.importer}:{edge.line} imports {edge.imported}")
+    assert not wrong, "\n".join(wrong)
+
+
+def test_first_party_imports_inside_functions_say_why():
+    """A first-party import belongs at the top of its module; one that stays inside a function
+    (to keep a heavy library such as Mitsuba out of a light command) carries a comment."""
+    files = import_graph.modules(ROOT)
+    unexplained = set()
+    for edge in import_graph.imports(ROOT):
+        if edge.first_party and edge.in_function:
+            path = files[edge.importer]
+            line = path.read_text().splitlines()[edge.line - 1]
+            if "#" not in line:
+                unexplained.add(f"{path.relative_to(ROOT)}:{edge.line}: {line.strip()}")
+    assert not unexplained, "\n".join(sorted(unexplained))
+
+
+def test_the_test_helpers_catch_an_import_circle(tmp_path):
+    for name, body in (("scene/__init__.py", ""), ("scene/a.py", "from scene import b\n"),
+                       ("scene/b.py", "def f():\n    from scene.a import f  # lazy\n")):
+        (tmp_path / name).parent.mkdir(exist_ok=True)
+        (tmp_path / name).write_text(body)
+    edges = import_graph.imports(tmp_path)
+    assert import_graph.cycles(edges) == [["scene.a", "scene.b"]]
+    assert [e.in_function for e in edges if e.importer == "scene.b"] == [True]

@@ -3,10 +3,16 @@
 from __future__ import annotations
 
 import pytest
-from study_fixtures import STUDY, VARIANTS, fill_cache, synthetic_buffers, write_render_dir
 
 from experiments.study.plan import make_plan
 from experiments.study.study_file import study_from_dict
+from tests.experiments.study_fixtures import (
+    STUDY,
+    VARIANTS,
+    fill_cache,
+    synthetic_buffers,
+    write_render_dir,
+)
 
 
 @pytest.fixture

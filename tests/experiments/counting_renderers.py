@@ -33,10 +33,9 @@ def counting_renderer(renderer: str, log: str, seconds: float, fail=(), interrup
     def render(scene, work, size=None, **options):
         import os
 
-        from study_fixtures import synthetic_buffers
-
         from scene.errors import UserError
         from scene.images import write_exr
+        from tests.experiments.study_fixtures import synthetic_buffers
 
         work = Path(work)
         key = work.name.split(".")[0]

@@ -12,12 +12,12 @@ from __future__ import annotations
 import json
 
 import pandas as pd
-from counting_renderers import FAILURE, read_log
-from study_fixtures import STUDY
 
 from experiments.runs.failures import CSV, CSV_COLUMNS, record_path
 from realtime.variants import effect_variants
 from scene.loading import load_scene
+from tests.experiments.counting_renderers import FAILURE, read_log
+from tests.experiments.study_fixtures import STUDY
 
 KNOWN = effect_variants()  # the budget needs the best preset's variants
 

@@ -21,7 +21,7 @@ import traceback
 import zlib
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
+sys.path.insert(0, str(Path(__file__).resolve().parents[2]))  # the repository root
 LOG = ""  # set in each child before its run
 # imported lazily by the study commands: loaded here once so that each run starts at once
 PRELOADED = ("pandas", "pyarrow.parquet", "scipy.stats", "skimage.metrics", "colour",
@@ -29,9 +29,9 @@ PRELOADED = ("pandas", "pyarrow.parquet", "scipy.stats", "skimage.metrics", "col
 
 
 def _fake(renderer):
-    from study_fixtures import synthetic_buffers
-
-    from scene.images import write_exr, write_json
+    from scene.files import write_json
+    from scene.images import write_exr
+    from tests.experiments.study_fixtures import synthetic_buffers
 
     def render(scene, work, size=None, **options):
         work = Path(work)

@@ -10,7 +10,8 @@ from __future__ import annotations
 import numpy as np
 
 from experiments.runs.cache import render_dir
-from scene.images import write_exr, write_json, write_png
+from scene.files import write_json
+from scene.images import write_exr, write_png
 
 H, W = 40, 48
 

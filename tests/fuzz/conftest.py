@@ -11,13 +11,9 @@
 
 from __future__ import annotations
 
-import sys
-from pathlib import Path
-
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "experiments"))
-from study_fixtures import (  # noqa: E402
+from tests.experiments.study_fixtures import (
     STUDY,
     VARIANTS,
     fill_cache,
@@ -28,7 +24,7 @@ from study_fixtures import (  # noqa: E402
 
 @pytest.fixture(scope="session")
 def pristine_dirs(tmp_path_factory):
-    from scene.images import read_json, write_json
+    from scene.files import read_json, write_json
     from scene.loading import load_scene, to_dict
 
     root = tmp_path_factory.mktemp("dirs")

@@ -21,10 +21,10 @@ from pathlib import Path
 
 import pytest
 from hypothesis import given
-from mutations import assert_clean_failure, mutated, run_cli
 
 from experiments.measure.thresholds import THRESHOLDS_PATH, load_thresholds
 from scene.loading import load_scene, shipped_scenes, to_dict
+from tests.fuzz.mutations import assert_clean_failure, mutated, run_cli
 from tests.fuzz.tally import FUZZ_TALLY
 
 pytestmark = pytest.mark.generated

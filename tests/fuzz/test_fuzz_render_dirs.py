@@ -26,10 +26,10 @@ import pandas as pd
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
-from mutations import assert_clean_failure, run_cli
-from study_fixtures import synthetic_buffers
 
 from experiments.measure.effects import EFFECTS
+from tests.experiments.study_fixtures import synthetic_buffers
+from tests.fuzz.mutations import assert_clean_failure, run_cli
 from tests.fuzz.tally import FUZZ_TALLY
 
 pytestmark = pytest.mark.generated

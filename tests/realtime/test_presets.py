@@ -6,7 +6,7 @@ import pytest
 from realtime.errors import VariantError
 from realtime.presets import PRESETS, resolve_preset
 from realtime.variants import EFFECTS, effect_variants
-from scene.images import read_json
+from scene.files import read_json
 from waterbench.cli import main
 
 

@@ -6,11 +6,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from straight_rays import receivers
 
 from realtime.variants import effect_variants
 from scene import load_scene
 from tests.calm_water import REALTIME_E_OVER_E_SUN, render_variants
+from tests.realtime.straight_rays import receivers
 
 pytestmark = pytest.mark.gl
 

@@ -11,7 +11,8 @@ from pathlib import Path
 
 import pytest
 
-from scene.images import read_exr, read_json
+from scene.files import read_json
+from scene.images import read_exr
 from waterbench.cli import main
 
 ROOT = Path(__file__).resolve().parents[2]

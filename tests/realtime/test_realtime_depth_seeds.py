@@ -12,12 +12,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from glsl_probe import transform
-from straight_rays import receivers
 
 from scene import load_scene
 from scene.geometry import solid_meshes
 from scene.loading import with_overrides
+from tests.realtime.glsl_probe import transform
+from tests.realtime.straight_rays import receivers
 
 pytestmark = pytest.mark.gl
 

@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 
 from scene import load_scene
-from scene.images import read_exr, read_json
+from scene.files import read_json
+from scene.images import read_exr
 
 pytestmark = pytest.mark.gl
 

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from straight_rays import receivers
 
 from scene import load_scene
 from scene.optics import fresnel_dielectric, fresnel_schlick
+from tests.realtime.straight_rays import receivers
 
 pytestmark = pytest.mark.gl
 

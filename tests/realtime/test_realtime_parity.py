@@ -6,11 +6,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from glsl_probe import transform
 
 from scene import Material, Pattern, Water, Wave, load_scene
 from scene.patterns import filtered_pattern_mask, pattern_mask
 from scene.waves import surface_height, surface_normal
+from tests.realtime.glsl_probe import transform
 
 pytestmark = pytest.mark.gl
 

@@ -6,7 +6,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from scene.images import read_exr, read_json
+from scene.files import read_json
+from scene.images import read_exr
 from scene.loading import load_scene, to_dict, with_overrides
 from waterbench.cli import main
 

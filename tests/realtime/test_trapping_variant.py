@@ -114,11 +114,10 @@ def test_the_lookup_reads_every_block_where_the_model_put_it(gl, name):
     # centres: no interpolation) returns that patch's indirect irradiance
     import dataclasses
 
-    from glsl_probe import transform
-
     from realtime.gpu_scene import scene_uniforms
     from realtime.passes.trapped_light import trapped_light_atlas
     from realtime.trapping import _patches, patch_size_for
+    from tests.realtime.glsl_probe import transform
 
     scene = load_scene(name)
     if name == "pond":  # a pool that is not square

@@ -1,9 +1,8 @@
 """seed_tuned rows in the summary table: right after the seed, with a note saying where the
 knobs were fitted."""
 
-from results_fixtures import result_row, results_table
-
 from experiments.report.tables import summary_table, to_latex, to_markdown
+from tests.experiments.results_fixtures import result_row, results_table
 
 ENTRY = {"effect": "shadows", "metric": "mae", "knobs_default": {"shadow_bias": 0.002},
          "knobs_tuned": {"shadow_bias": 0.01}, "score_default": 0.004, "score_tuned": 0.001,

@@ -11,8 +11,6 @@ import shlex
 
 import pytest
 import tomli_w
-from counting_renderers import FAILURE, read_log, synthetic_execute_render
-from failure_checks import FAILING_STUDY, KNOWN, check_failed_run, failing_keys, failing_names
 
 from experiments.runs import executors, failures
 from experiments.runs.cache import RenderFailed, render_spec
@@ -21,6 +19,14 @@ from experiments.study.results import read_results
 from experiments.study.runner import run_study
 from experiments.study.study_file import study_from_dict
 from scene.loading import load_scene
+from tests.experiments.counting_renderers import FAILURE, read_log, synthetic_execute_render
+from tests.experiments.failure_checks import (
+    FAILING_STUDY,
+    KNOWN,
+    check_failed_run,
+    failing_keys,
+    failing_names,
+)
 from waterbench.cli import main
 
 
@@ -192,13 +198,13 @@ def test_the_reproduce_command_makes_the_same_render(tmp_path, monkeypatch, rend
     made = []
 
     def fake(scene, out, *, size, **kwargs):
-        from scene.images import write_json
+        from scene.files import write_json
 
         made.append((scene, size, kwargs))
         write_json(f"{out}/meta.json", {
             "scene": scene.name, "size": list(size), "geometry": "grid", "warm_ms": 1.0,
             "warm_frames_ms": [1.0], "cold_ms": 1.0, "timings": {}, "quality": "preview",
-            "variant": "llvm_ad_rgb", "photons": 1, "spp": 1, "total_ms": 1.0})
+            "backend": "llvm_ad_rgb", "photons": 1, "spp": 1, "total_ms": 1.0})
         return {}
 
     monkeypatch.setattr(realtime, "render_realtime", fake)

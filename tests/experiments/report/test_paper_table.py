@@ -1,8 +1,6 @@
 """The paper table (one row per scene and configuration, one column per effect's primary
 metric with its noise floor) and the worse-than-seed mark in both tables."""
 
-from results_fixtures import result_row, results_table
-
 from experiments.report.paper_table import (
     SEED_LABEL,
     caption,
@@ -11,6 +9,7 @@ from experiments.report.paper_table import (
     to_paper_markdown,
 )
 from experiments.report.tables import summary_table, to_latex, to_markdown
+from tests.experiments.results_fixtures import result_row, results_table
 
 
 def baseline_table():

@@ -5,7 +5,6 @@ import os
 
 import pandas as pd
 import pytest
-from study_fixtures import STUDY, VARIANTS, fill_cache
 
 from experiments.measure.effects import EFFECTS, compare_dirs
 from experiments.runs.cache import PARTIAL, clean_partials, code_version, render_dir, render_spec
@@ -14,6 +13,7 @@ from experiments.study.plan import make_plan
 from experiments.study.results import COLUMNS, read_results
 from experiments.study.study_file import study_from_dict
 from scene.loading import load_scene, with_overrides
+from tests.experiments.study_fixtures import STUDY, VARIANTS, fill_cache
 
 
 def test_plan_shares_reference_renders_between_realtime_knobs(study_out):

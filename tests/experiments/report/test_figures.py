@@ -5,7 +5,6 @@ import math
 import numpy as np
 import pandas as pd
 import pytest
-from study_fixtures import STUDY, VARIANTS, fill_cache
 
 from experiments.measure import thresholds as th
 from experiments.report.figures import crop_box
@@ -15,6 +14,7 @@ from experiments.study import runner
 from experiments.study.plan import make_plan
 from experiments.study.results import read_results
 from experiments.study.study_file import study_from_dict
+from tests.experiments.study_fixtures import STUDY, VARIANTS, fill_cache
 from waterbench.cli import main
 
 

@@ -2,7 +2,6 @@
 renders, the rows, resume, and the table and figure."""
 
 import pytest
-from study_fixtures import STUDY, fill_cache
 
 from experiments.report.figures import make_figures
 from experiments.study import budget, runner
@@ -10,6 +9,7 @@ from experiments.study.plan import make_plan
 from experiments.study.study_file import StudyError, load_study, study_from_dict
 from realtime.presets import PRESETS
 from realtime.variants import effect_variants
+from tests.experiments.study_fixtures import STUDY, fill_cache
 
 KNOWN = effect_variants()
 BEST = {e: v for e, v in PRESETS["best"].items() if v != "seed"}

@@ -24,11 +24,11 @@ from pathlib import Path
 import pandas as pd
 import pytest
 import tomli_w
-from study_fixtures import STUDY
 
 from experiments.runs.cache import damage
+from tests.experiments.study_fixtures import STUDY
 
-DRIVER = Path(__file__).resolve().parent / "kill_driver.py"
+DRIVER = Path(__file__).resolve().parent.parent / "kill_driver.py"
 ROOT = Path(__file__).resolve().parent.parent.parent
 KEYS = ["scene", "effect", "variant", "parameter", "value", "metric"]
 # one effect, two variants: two real-time renders, the two reference seeds, one figure

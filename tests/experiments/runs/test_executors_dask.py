@@ -17,14 +17,14 @@ from collections import Counter
 
 import pandas as pd
 import pytest
-from counting_renderers import read_log, synthetic_execute_render
-from failure_checks import FAILING_STUDY, KNOWN, check_failed_run, failing_names
-from study_fixtures import STUDY, VARIANTS
 
 from experiments.runs import executors
 from experiments.study.plan import make_plan
 from experiments.study.runner import run_study
 from experiments.study.study_file import study_from_dict
+from tests.experiments.counting_renderers import read_log, synthetic_execute_render
+from tests.experiments.failure_checks import FAILING_STUDY, KNOWN, check_failed_run, failing_names
+from tests.experiments.study_fixtures import STUDY, VARIANTS
 
 KEYS = ["scene", "effect", "variant", "parameter", "value", "metric"]
 
@@ -32,8 +32,9 @@ KEYS = ["scene", "effect", "variant", "parameter", "value", "metric"]
 @pytest.fixture(scope="module")
 def scheduler():
     import cloudpickle
-    import counting_renderers
     from dask.distributed import Client, LocalCluster
+
+    from tests.experiments import counting_renderers
 
     cloudpickle.register_pickle_by_value(counting_renderers)
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,

@@ -8,14 +8,14 @@ import json
 import shutil
 
 import tomli_w
-from study_fixtures import STUDY, VARIANTS
 
 from experiments.runs import estimate, render_cost
 from experiments.runs.cache import render_dir
 from experiments.runs.render_cost import STAGE_WORK
 from experiments.study.runner import run_study
 from reference.quality import preset
-from scene.images import write_json
+from scene.files import write_json
+from tests.experiments.study_fixtures import STUDY, VARIANTS
 from waterbench.cli import main
 
 

@@ -4,9 +4,9 @@ import math
 
 import numpy as np
 import pytest
-from results_fixtures import result_row, results_table
 
 from experiments.measure.flags import WORSE_MARK, error_scale, flag_lines, is_worse, worse_than_seed
+from tests.experiments.results_fixtures import result_row, results_table
 
 
 @pytest.mark.parametrize("metric, score, seed, floor, worse", [
@@ -68,13 +68,12 @@ def test_flag_lines_name_each_flagged_variant_once():
 
 
 def test_study_run_prints_the_flagged_variants_and_results_carry_the_column(tmp_path, capsys):
-    from study_fixtures import synthetic_buffers, write_render_dir
-
     from experiments.runs.cache import render_dir
     from experiments.study.plan import make_plan
     from experiments.study.results import read_results
     from experiments.study.runner import known_variants
     from experiments.study.study_file import load_study
+    from tests.experiments.study_fixtures import synthetic_buffers, write_render_dir
     from waterbench.cli import main
 
     path = tmp_path / "flags.toml"

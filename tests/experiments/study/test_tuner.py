@@ -15,7 +15,7 @@ from experiments.study.runner import known_variants, run_study
 from experiments.study.study_file import study_from_dict
 from experiments.study.tuner import tune_knobs
 from experiments.study.tuning import cached_tune, reference_buffers, reference_spec
-from scene.images import read_json
+from scene.files import read_json
 from scene.loading import dump_toml, load_scene, scene_from_dict
 from tests.calm_water import calm_clear_data
 from waterbench.cli import main

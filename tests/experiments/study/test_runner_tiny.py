@@ -14,7 +14,8 @@ import tomli_w
 
 from experiments.measure.effects import EFFECTS
 from experiments.study.results import read_results
-from scene.images import read_exr, read_json
+from scene.files import read_json
+from scene.images import read_exr
 from waterbench.cli import main
 
 pytestmark = [pytest.mark.gl, pytest.mark.mitsuba]

@@ -1,6 +1,6 @@
 """The composite twin equals the real-time final pass on water pixels, for every absorption and
 composite variant shipped (the variant folders are listed here, so a new variant is covered, and
-fails with its name until it has a twin)."""
+fails with its name until its GLSL file names a twin that exists here)."""
 
 import numpy as np
 import pytest
@@ -8,7 +8,6 @@ import pytest
 from experiments.measure import composite_twin as twin
 from scene.loading import load_scene
 
-pytestmark = pytest.mark.gl
 SIZE = (48, 40)
 
 
@@ -18,17 +17,31 @@ def shipped(effect: str) -> list[str]:
     return effect_variants()[effect]
 
 
+@pytest.mark.parametrize("effect", ["absorption", "composite"])
+def test_every_shipped_variant_names_a_twin_that_exists(effect):
+    for name in shipped(effect):
+        assert callable(twin.twin_of(effect, name))  # NoTwinError says what is missing
+
+
+def test_a_variant_without_a_twin_or_with_an_unknown_one_is_named(tmp_path, monkeypatch):
+    from realtime.variants import read_variant
+
+    path = tmp_path / "fog.glsl"
+    monkeypatch.setattr(twin, "variant_declaration", lambda e, n: read_variant(e, path))
+    path.write_text("vec3 apply_murk(vec3 r, vec3 t) { return r; }\n")
+    with pytest.raises(twin.NoTwinError, match="absorption variant 'fog' declares no numpy twin"):
+        twin.twin_of("absorption", "fog")
+    path.write_text("//! twin: murk_to_haze\n")
+    with pytest.raises(twin.NoTwinError, match="declares the twin 'murk_to_haze'"):
+        twin.twin_of("absorption", "fog")
+
+
+@pytest.mark.gl
 @pytest.mark.parametrize("composite", shipped("composite"))
 @pytest.mark.parametrize("absorption", shipped("absorption"))
 def test_twin_equals_the_final_pass(gl, absorption, composite):
     from realtime.render import render_buffers
 
-    assert absorption in twin.APPLY_MURK, (
-        f"absorption variant {absorption!r} has no numpy twin: add its apply_murk to "
-        "APPLY_MURK in experiments/measure/composite_twin.py")
-    assert composite in twin.COMPOSE_WATER, (
-        f"composite variant {composite!r} has no numpy twin: add its compose_water to "
-        "COMPOSE_WATER in experiments/measure/composite_twin.py")
     scene = load_scene("pool")
     buffers, _ = render_buffers(scene, size=SIZE, geometry="grid",
                                 variants={"absorption": absorption, "composite": composite})

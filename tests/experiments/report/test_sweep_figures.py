@@ -3,12 +3,12 @@ peter-panning on one panel, log axes where the values span decades, and the file
 
 import numpy as np
 import pytest
-from results_fixtures import result_row, results_table
 
 from experiments.report.figures import make_figures
 from experiments.report.sweep_figures import axis_scale, error_scale, panels, sweep_figure
 from experiments.study import results
-from scene.images import write_json
+from scene.files import write_json
+from tests.experiments.results_fixtures import result_row, results_table
 
 BIASES = ["0", "0.002", "0.02"]
 MAP_SIZES = ["32", "128", "512"]

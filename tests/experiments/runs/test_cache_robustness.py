@@ -8,7 +8,6 @@ import threading
 import time
 
 import pytest
-from study_fixtures import STUDY, VARIANTS
 
 from experiments.runs import cache, lock
 from experiments.study.plan import make_plan
@@ -17,6 +16,7 @@ from experiments.study.study_file import study_from_dict
 from realtime.texture_memory import TextureMemoryError, check_fits
 from scene.errors import SceneError, UserError
 from scene.loading import load_scene, with_overrides
+from tests.experiments.study_fixtures import STUDY, VARIANTS
 from waterbench.cli import main
 from waterbench.overrides import apply_sets, parse_sets
 
