@@ -22,6 +22,7 @@ import statistics
 import time
 
 from realtime.context import get_context, renderer_string
+from realtime.pipeline import Pipeline
 from realtime.presets import resolve_preset
 from realtime.render import median_timings, timed_run
 from scene.loading import with_overrides
@@ -67,8 +68,6 @@ def interleaved_totals(scene, size: int, presets, frames: int = 10, warmup: int 
     """Median total frame time (ms) of each preset's grid pipeline at size x size, their
     frames drawn in turn in one process (so that a busy machine slows every preset alike and
     their ratio holds where the separate medians of ``run_bench`` drift)."""
-    from realtime.pipeline import Pipeline
-
     ctx = get_context()
     pipelines = {}
     try:

@@ -9,7 +9,7 @@ whose quantity is the final image itself, is judged the same way on the final im
 other effect at ``best``. The scores behind each choice come from the default study
 (``waterbench study run default --out results/default``) and are tabled in the README
 ("Presets"); its error budget (``figures/budget.md``) shows what each choice buys the
-composite, and where the seed's errors had cancelled.
+composite, and where the seed's errors cancel.
 
 Example::
 
@@ -20,6 +20,7 @@ from __future__ import annotations
 
 from realtime.errors import VariantError
 from realtime.variants import EFFECTS, SEED, resolve_variants
+from scene.files import write_json
 
 PRESETS: dict[str, dict[str, str]] = {
     "seed": {effect: SEED for effect in EFFECTS},
@@ -63,7 +64,6 @@ def record_preset(out_dir, meta: dict, name: str) -> dict:
     """Add the preset's name to a written render directory's ``meta.json``; returns the meta."""
     from pathlib import Path
 
-    from scene.images import write_json
 
     meta = {**meta, "preset": name}
     write_json(Path(out_dir) / "meta.json", meta)

@@ -34,7 +34,8 @@ from realtime.context import get_context, is_software, renderer_string
 from realtime.errors import RenderError
 from realtime.pipeline import Pipeline, read_texture
 from realtime.variants import resolve_variants
-from scene.images import write_exr, write_json, write_png
+from scene.files import write_json
+from scene.images import write_exr, write_png
 from scene.loading import to_dict
 
 GEOMETRIES = ("auto", "tessellation", "grid")

@@ -21,6 +21,7 @@ Example::
 from __future__ import annotations
 
 from scene.errors import UserError
+from scene.loading import scene_from_dict
 from scene.memory_budget import MIB, memory_budget, within_budget
 
 ENV = "WATERBENCH_TEXTURE_MEMORY_MB"
@@ -64,7 +65,5 @@ def check_fits(scene, size, budget: int | None = None) -> int:
 
 def check_spec_fits(spec: dict) -> int:
     """``check_fits`` for a render spec of ``experiments.runs.cache`` (a study's render)."""
-    from scene.loading import scene_from_dict
-
     scene = scene_from_dict(spec["scene"], spec.get("label", spec["key"]))
     return check_fits(scene, tuple(spec["size"]))

@@ -1,21 +1,18 @@
 """Image files at the edges: linear float EXR, display PNG, and the one tone map.
 
-Every file is written to a temporary name beside its target and renamed, so an interrupted
-write never leaves a half-written file under the final name.
+Every image is written atomically (``scene.files.atomic_write``): to a temporary name beside
+its target, then renamed.
 """
 
 from __future__ import annotations
 
 import contextlib
-import json
 import os
-import tempfile
 import threading
-from pathlib import Path
 
 import numpy as np
 
-from scene.errors import UserError
+from scene.files import UnreadableFileError, atomic_write
 
 DEFAULT_EXPOSURE = 1.0
 
@@ -32,20 +29,6 @@ def tonemap(linear, exposure: float = DEFAULT_EXPOSURE) -> np.ndarray:
 def srgb_encode(linear) -> np.ndarray:
     x = np.clip(np.asarray(linear, np.float64), 0.0, 1.0)
     return np.where(x <= 0.0031308, 12.92 * x, 1.055 * x ** (1.0 / 2.4) - 0.055)
-
-
-def atomic_write(path: Path, write) -> None:
-    """Call ``write(tmp)`` with a temporary file beside ``path``, then rename it to ``path``."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=path.parent)
-    os.close(fd)
-    try:
-        write(tmp)
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
 
 
 def write_exr(path, image) -> None:
@@ -70,13 +53,9 @@ def write_exr(path, image) -> None:
     atomic_write(path, write)
 
 
-class ImageFileError(UserError):
-    """An image or JSON file that cannot be read (truncated, not that format): names it."""
-
-
 def read_exr_channels(path) -> dict[str, np.ndarray]:
     """Every channel (group) of an EXR, e.g. ``{"RGB": (h, w, 3)}``; a file OpenEXR cannot
-    read (missing, truncated, not an EXR, an empty data window) is one ``ImageFileError``.
+    read (missing, truncated, not an EXR, an empty data window) is one ``UnreadableFileError``.
     OpenEXR's own messages on stderr are kept out of the terminal."""
     import OpenEXR
 
@@ -85,7 +64,7 @@ def read_exr_channels(path) -> dict[str, np.ndarray]:
             return {name: np.array(c.pixels) for name, c in exr.channels().items()}
     except (OSError, RuntimeError, ValueError, TypeError, MemoryError) as error:
         reason = str(error).splitlines()[0] if str(error) else type(error).__name__
-        raise ImageFileError(f"{path}: not a readable EXR ({reason[:160]})") from None
+        raise UnreadableFileError(f"{path}: not a readable EXR ({reason[:160]})") from None
 
 
 def read_exr(path) -> np.ndarray:
@@ -98,7 +77,7 @@ def read_exr(path) -> np.ndarray:
     if all(c in channels for c in "RGB"):
         return np.stack([np.array(channels[c], np.float32) for c in "RGB"], -1)
     if not channels:
-        raise ImageFileError(f"{path}: an EXR without channels")
+        raise UnreadableFileError(f"{path}: an EXR without channels")
     return np.array(next(iter(channels.values())), np.float32)
 
 
@@ -116,25 +95,6 @@ def write_display_png(path, display) -> None:
 
     pixels = np.round(np.clip(display, 0.0, 1.0) * 255.0).astype(np.uint8)
     atomic_write(path, lambda tmp: Image.fromarray(pixels).save(tmp, format="PNG"))
-
-
-def write_text(path, text: str) -> None:
-    atomic_write(path, lambda tmp: Path(tmp).write_text(text))
-
-
-def write_json(path, data) -> None:
-    write_text(path, json.dumps(data, indent=2, sort_keys=True, default=str) + "\n")
-
-
-def read_json(path) -> dict:
-    """Parse a JSON file; one that is missing, not UTF-8 or not JSON is an ``ImageFileError``
-    naming it."""
-    try:
-        return json.loads(Path(path).read_bytes().decode("utf-8"))
-    except OSError as error:
-        raise ImageFileError(f"{path}: {error.strerror or error}") from None
-    except (UnicodeDecodeError, ValueError, RecursionError) as error:
-        raise ImageFileError(f"{path}: not a JSON file ({str(error)[:120]})") from None
 
 
 _STDERR_LOCK = threading.Lock()

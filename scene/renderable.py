@@ -9,11 +9,11 @@ horizon. ``check_renderable(scene, source)`` raises one ``SceneError`` naming th
 - the camera is inside the pool's ground block (between its bottom and the deck, outside the
   cavity) or inside one of the objects (``camera.position``): every ray starts in a solid;
 - the camera is over the water and not above the highest crest the waves can reach, level +
-  sum A_i (``camera.position``): an eye under water is modelled by neither renderer. Measured
-  on the pool with the eye 0.5 m under still water (64x64): the real-time pipeline mirrors
-  its reflection about the water plane and murks with depth-buffer values of a surface seen
-  from below; the reference follows rays from the eye as if in air and applies no absorption
-  before the first crossing. They finished, and differed by 40 % in mean blue radiance.
+  sum A_i (``camera.position``): an eye under water is modelled by neither renderer. Both
+  would still finish, with wrong pictures that disagree: the real-time pipeline mirrors its
+  reflection about the water plane and murks with depth-buffer values of a surface seen from
+  below; the reference follows rays from the eye as if in air and applies no absorption before
+  the first crossing.
 
 The sun below the horizon is refused where the scene is built (``scene.loading``).
 

@@ -28,6 +28,7 @@ from pathlib import Path
 import numpy as np
 
 from experiments.measure.effects import EFFECTS, buffers_needed, compare, load_buffers
+from experiments.runs.cache import execute_render, is_cached, render_dir, render_spec
 from scene.images import tonemap
 from scene.loading import with_overrides
 from viewer.text import draw_lines, font_size_for
@@ -60,8 +61,6 @@ def reference_times(scene, count: int) -> list[float]:
 
 
 def reference_spec(scene, time: float, size):
-    from experiments.runs.cache import render_spec
-
     at_time = with_overrides(scene, {"water.time": time}, source="video")
     return render_spec("reference", at_time, tuple(size), {"quality": QUALITY, "seed": SEED})
 
@@ -70,8 +69,6 @@ def prepare_references(scene, times, size, cache_dir, on_start=None,
                        on_finish=None) -> list[ReferenceFrame]:
     """The reference render of each time, from the cache or rendered into it;
     ``on_start(label)`` / ``on_finish(label)`` report each one (a progress bar)."""
-    from experiments.runs.cache import execute_render, is_cached, render_dir
-
     frames = []
     for time in times:
         spec = reference_spec(scene, time, size)

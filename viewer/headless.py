@@ -5,7 +5,7 @@ Frame i (from 0) first applies the i-th scripted key (``--keys "f,1,space"``: on
 frame, in order; frames after the last key get none), then draws, then the water clock moves
 by ``seconds_per_frame`` (1/30 s by default, scripted time, so that runs are reproducible).
 Frames are ``frame_0000.png``, ``frame_0001.png``... in ``out_dir``, each written whole under
-its final name (``scene.images.atomic_write``), so an interruption keeps every finished frame.
+its final name (``scene.files.atomic_write``), so an interruption keeps every finished frame.
 A reference started by ``t`` is waited for before the next frame is drawn, so the frame after
 it shows the comparison. ``escape`` ends the run early.
 
@@ -20,6 +20,7 @@ from __future__ import annotations
 import time
 from pathlib import Path
 
+from scene.errors import UserError
 from scene.images import write_display_png
 
 SECONDS_PER_FRAME = 1.0 / 30.0
@@ -60,6 +61,4 @@ def wait_for_reference(session) -> None:
     while session.job.poll() == "running":
         time.sleep(REFERENCE_POLL_SECONDS)
     if session.job.state == "failed":
-        from scene.errors import UserError
-
         raise UserError(session.job.progress_line())

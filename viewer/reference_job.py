@@ -32,6 +32,7 @@ from pathlib import Path
 
 import numpy as np
 
+from experiments.measure.effects import EFFECTS, buffers_needed, compare, load_buffers
 from scene.images import tonemap
 
 DEFAULT_RENDERER = "reference.render:render_reference"
@@ -98,14 +99,10 @@ class ReferenceJob:
         return f"reference {name} {w}x{h}: done in {self.seconds():.1f} s"
 
     def reference_buffers(self, stems) -> dict[str, np.ndarray]:
-        from experiments.measure.effects import load_buffers
-
         return load_buffers(self.result_dir, stems)
 
     def scores(self, realtime_buffers: dict[str, np.ndarray]) -> dict[str, tuple[str, float]]:
         """Effect -> (primary metric, score) of the real-time frame against the reference."""
-        from experiments.measure.effects import EFFECTS, buffers_needed, compare
-
         result = {}
         for name, effect in EFFECTS.items():
             metric = effect.primary_metric

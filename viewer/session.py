@@ -28,9 +28,10 @@ import numpy as np
 from realtime.presets import PRESETS
 from realtime.variants import effect_variants
 from viewer import hud
-from viewer.keys import BY_NAME, MOVE_STEP_SECONDS
+from viewer.keys import BY_NAME, MOVE_STEP_SECONDS, help_text
 from viewer.live import VIEWS
 from viewer.orbit import OrbitCamera, camera_toml
+from viewer.reference_job import DEFAULT_RENDERER, ReferenceJob, side_by_side
 
 PRESET_ORDER = ("seed", "best")
 
@@ -138,8 +139,6 @@ class ViewerSession:
     def _do_toggle_help(self, _) -> None:
         self.show_help = not self.show_help
         if self.show_help:
-            from viewer.keys import help_text
-
             self.echo(help_text())
 
     def _do_toggle_hud(self, _) -> None:
@@ -151,8 +150,6 @@ class ViewerSession:
     # -- reference on demand ----------------------------------------------------------------
     def _do_reference(self, _) -> None:
         """Start the reference of the frame on screen (camera and time frozen now)."""
-        from viewer.reference_job import DEFAULT_RENDERER, ReferenceJob
-
         if self.job is not None and self.job.poll() == "running":
             return  # one at a time; the HUD shows its progress
         self._close_job()
@@ -169,8 +166,6 @@ class ViewerSession:
         if self.job is None or self.job_frame is None:
             return
         if self.job.poll() == "done" and "scores" not in self.job_frame:
-            from viewer.reference_job import side_by_side
-
             buffers = self.job_frame["buffers"]
             reference = self.job.reference_buffers({"final"})["final"]
             self.job_frame["scores"] = self.job.scores(buffers)

@@ -30,9 +30,24 @@ from pathlib import Path
 
 import numpy as np
 
+from experiments.runs.progress import StudyProgress
+from realtime.context import get_context
+from realtime.presets import resolve_preset
+from realtime.render import check_finite
 from scene.errors import UserError
 from scene.images import tonemap
 from scene.loading import with_overrides
+from viewer.comparison import (
+    RunningScores,
+    comparison_frame,
+    load_reference,
+    panel_size,
+    prepare_references,
+    reference_times,
+    score_effects,
+)
+from viewer.encode import VideoWriter, check_video_size
+from viewer.live import LiveView
 from viewer.segments import (
     COMPARISON,
     SEGMENTS,
@@ -88,8 +103,6 @@ def step_scene(scene, step):
 
 
 def step_variants(step) -> dict[str, str]:
-    from realtime.presets import resolve_preset
-
     return resolve_preset(step.preset, dict(step.variants))
 
 
@@ -114,9 +127,6 @@ class LiveViews:
         self.live, self.key = None, None
 
     def for_step(self, step):
-        from realtime.render import check_finite
-        from viewer.live import LiveView
-
         key = (step.sets, step.still_water)
         variants = step_variants(step)
         if self.live is None or key != self.key:
@@ -160,15 +170,6 @@ def walkthrough_frames(views: LiveViews, segment, count: int, first_index: int, 
 
 def comparison_frames(ctx, scene, segment, count: int, references, video_size):
     """The closing segment's frames: each reference time shown for its share of ``count``."""
-    from viewer.comparison import (
-        RunningScores,
-        comparison_frame,
-        load_reference,
-        panel_size,
-        score_effects,
-    )
-    from viewer.live import LiveView
-
     live = LiveView(ctx, scene, panel_size(video_size), "seed")
     scores = RunningScores()
     try:
@@ -191,11 +192,6 @@ def comparison_frames(ctx, scene, segment, count: int, references, video_size):
 
 def make_video(scene, out, options: VideoOptions = VideoOptions()) -> VideoSummary:
     """Render ``options.segments`` of ``scene`` into the MP4 ``out``; returns the summary."""
-    from experiments.runs.progress import StudyProgress
-    from realtime.context import get_context
-    from viewer.comparison import panel_size, prepare_references, reference_times
-    from viewer.encode import VideoWriter, check_video_size
-
     size = check_video_size(options.size)
     total = round(options.seconds * options.fps)
     counts = frame_counts(options.segments, total)

@@ -1,4 +1,4 @@
-"""The nine optical effects the study compares, and how each is compared.
+"""The optical effects the study compares (``EFFECTS``), and how each is compared.
 
 Each ``Effect`` names the buffer it reads from both render directories (same file name on
 both sides, see the render-directory contract), the mask that restricts it to where the effect
@@ -21,6 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from experiments.measure import metrics as m
+from experiments.measure.render_dirs import read_buffer
 from scene.errors import UserError
 
 
@@ -152,8 +153,6 @@ def load_buffers(render_dir, stems) -> dict[str, np.ndarray]:
     if missing:
         raise MissingBufferError(f"{render_dir}: no {', '.join(m + '.exr' for m in missing)} "
                                  "(required by the render-directory contract)")
-    from experiments.measure.render_dirs import read_buffer  # checked: layout, size, finite values
-
     return {stem: read_buffer(render_dir / f"{stem}.exr") for stem in stems}
 
 

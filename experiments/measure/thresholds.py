@@ -30,7 +30,7 @@ import tomli_w
 
 from experiments.measure.metrics import METRICS
 from scene.errors import UserError
-from scene.images import write_text
+from scene.files import write_text
 from scene.tomlfile import read_toml
 
 THRESHOLDS_PATH = Path(__file__).resolve().parent / "thresholds.toml"

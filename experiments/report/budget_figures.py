@@ -22,11 +22,11 @@ from pathlib import Path
 
 import pandas as pd
 
-from experiments.report.figures import save_figure
+from experiments.report.figure_files import save_figure
 from experiments.report.tables import UNRESOLVED_MARK, format_score
 from experiments.runs.failures import FAILED_MARK
 from experiments.study.budget import ALL, NONE, ORACLE, SEED, UPGRADE, read_budget
-from scene.images import write_text
+from scene.files import write_text
 
 COLUMNS = (("ssim", "SSIM"), ("flip", "FLIP"), ("ciede2000", "CIEDE2000"))
 PRIMARY = "flip"

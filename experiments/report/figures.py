@@ -31,6 +31,8 @@ import numpy as np
 import pandas as pd
 
 from experiments.measure.effects import EFFECTS, load_buffers
+from experiments.report.budget_figures import budget_figures
+from experiments.report.figure_files import print_style, save_figure
 from experiments.report.paper_table import paper_cells, to_paper_latex, to_paper_markdown
 from experiments.report.sweep_figures import sweep_figure
 from experiments.report.tables import summary_table, to_latex, to_markdown
@@ -39,7 +41,8 @@ from experiments.study.plan import PRESET_LABEL
 from experiments.study.results import read_results
 from experiments.study.tuning import read_tuning_summary
 from scene.errors import UserError
-from scene.images import atomic_write, read_json, tonemap, write_text
+from scene.files import read_json, write_text
+from scene.images import tonemap
 
 CROP_MARGIN = 4  # pixels around the mask's bounding box
 BEST_VARIANT = PRESET_LABEL + "best"  # the rows of the best preset, if the study measured it
@@ -47,11 +50,8 @@ BEST_VARIANT = PRESET_LABEL + "best"  # the rows of the best preset, if the stud
 
 def make_figures(out_dir) -> list[Path]:
     """Every figure and table of the study in ``out_dir``; returns the written paths."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    matplotlib.rcParams.update({"pdf.fonttype": 42, "ps.fonttype": 42, "font.size": 8})
-    import matplotlib.pyplot as plt
+    print_style()
+    import matplotlib.pyplot as plt  # heavy: only when figures are drawn
 
     try:
         return _make_figures(Path(out_dir))
@@ -81,7 +81,6 @@ def _make_figures(out_dir: Path) -> list[Path]:
     for parameter in sorted(p for p in set(table.parameter) | set(missing.parameter) if p):
         written += save_figure(sweep_figure(table, parameter, missing),
                                figures_dir / f"sweep_{_slug(parameter)}")
-    from experiments.report.budget_figures import budget_figures
     written += budget_figures(out_dir, figures_dir, missing_budgets(failures))
     return written
 
@@ -98,22 +97,6 @@ def _cache_dir(out_dir: Path) -> Path:
 
 def _slug(text: str) -> str:
     return "".join(c if c.isalnum() else "_" for c in text)
-
-
-def save_figure(figure, stem: Path) -> list[Path]:
-    """``stem``.pdf and .png, each written atomically; closes the figure."""
-    import matplotlib.pyplot as plt
-
-    paths = []
-    try:
-        for suffix in (".pdf", ".png"):
-            path = stem.with_suffix(suffix)
-            atomic_write(path, lambda tmp, s=suffix: figure.savefig(tmp, format=s[1:], dpi=150,
-                                                                bbox_inches="tight"))
-            paths.append(path)
-    finally:
-        plt.close(figure)
-    return paths
 
 
 def crop_box(mask: np.ndarray | None, shape, margin: int = CROP_MARGIN) -> tuple[slice, slice]:

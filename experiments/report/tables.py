@@ -23,6 +23,7 @@ from experiments.measure import flags
 from experiments.measure.effects import EFFECTS
 from experiments.measure.metrics import METRICS
 from experiments.runs.failures import CELL_COLUMNS, FAILED_MARK, FAILED_NOTE
+from experiments.study.tuning import tuning_note
 
 UNRESOLVED_MARK = "*"
 WORSE_MARK = flags.WORSE_MARK
@@ -116,8 +117,6 @@ def summary_table(results: pd.DataFrame, tuning: list[dict] | None = None,
     table = table.iloc[order].reset_index(drop=True)
     notes = []
     if tuning and (table.variant == TUNED_VARIANT).any():
-        from experiments.study.tuning import tuning_note
-
         notes.append(tuning_note(tuning))
     if rows.failed.any():
         notes.append(FAILED_NOTE)

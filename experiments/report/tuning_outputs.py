@@ -26,7 +26,7 @@ import numpy as np
 import tomli_w
 
 from experiments.study.tuner import TuneResult
-from scene.images import atomic_write, write_json, write_text
+from scene.files import atomic_write, write_json, write_text
 from scene.loading import to_dict
 
 

@@ -37,10 +37,12 @@ import tempfile
 import time
 from pathlib import Path
 
+import realtime
+import reference
 from experiments.runs import lock
 from experiments.runs.reproduce import scene_record, write_scene_file
 from scene.errors import UserError
-from scene.images import ImageFileError, read_json, write_json
+from scene.files import UnreadableFileError, read_json, write_json
 from scene.loading import scene_from_dict, to_dict
 
 PACKAGE_ROOT = Path(__file__).resolve().parents[2]
@@ -113,7 +115,7 @@ def damage(path) -> str | None:
     path = Path(path)
     try:
         meta = read_json(path / "meta.json")
-    except ImageFileError as error:
+    except UnreadableFileError as error:
         return str(error).removeprefix(f"{path}/")
     if not isinstance(meta, dict):
         return "meta.json: not a JSON object"
@@ -220,13 +222,9 @@ def _render_into_cache(spec: dict, cache_dir: str, threads: int | None, final: P
         options = spec["options"]
         start = time.perf_counter()
         if spec["renderer"] == "realtime":
-            import realtime
-
             meta = realtime.render_realtime(scene, work, size=size, variants=options["variants"],
                                             geometry=options["geometry"])
         else:
-            import reference
-
             if threads:
                 import drjit
 

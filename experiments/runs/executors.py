@@ -1,11 +1,11 @@
 """Where renders run: in this process, in local worker processes, or on dask.distributed.
 
-Each backend runs ``experiments.runs.cache.execute_render(spec, cache_dir, threads)`` for a list of
+Each executor runs ``experiments.runs.cache.execute_render(spec, cache_dir, threads)`` for a list of
 render specs and reports each start and each result through callbacks, keeping at most as
 many renders in flight as there are workers (so "running" is exact). A render that raises is
 reported through ``on_failed`` and the others go on; without ``on_failed`` its error is raised.
 Only a pool that broke (a worker process killed) stops the whole list. Every worker process
-creates its own GL context and Mitsuba variant on its first render (the renderers cache them
+creates its own GL context and Mitsuba backend on its first render (the renderers cache them
 per process). Worker processes are started with ``spawn``: nothing of this process's GL or
 Dr.Jit state is inherited.
 

@@ -37,7 +37,7 @@ import tomli_w
 
 from experiments.runs.cache import RenderFailed
 from scene.errors import UserError
-from scene.images import atomic_write, read_json, write_json, write_text
+from scene.files import atomic_write, read_json, write_json, write_text
 
 FOLDER = "failures"
 CSV = "failures.csv"

@@ -20,7 +20,7 @@ from __future__ import annotations
 import dataclasses
 from pathlib import Path
 
-from scene.images import read_json, write_json, write_text
+from scene.files import read_json, write_json, write_text
 from scene.loading import dump_toml, to_dict
 
 SCENE_FILE = "scene.toml"

@@ -42,9 +42,13 @@ from experiments.measure.effects import EFFECTS, compare, load_buffers
 from experiments.measure.metrics import METRICS, resolved
 from experiments.measure.oracle import BUFFERS, TERMS, improvement, oracle_composite
 from experiments.runs.cache import content_key, modules_version, render_dir, render_spec
+from experiments.study.knobs import overrides_of
 from experiments.study.results import package_versions
+from experiments.study.tuning import TUNED_VARIANT
+from realtime.presets import PRESETS
 from scene.errors import UserError
-from scene.images import atomic_write, read_json, write_json
+from scene.files import atomic_write, read_json, write_json
+from scene.loading import with_overrides
 
 METRICS_SHOWN = ("ssim", "flip", "ciede2000")
 UPGRADE, ORACLE = "upgrade", "oracle"
@@ -79,8 +83,6 @@ class BudgetJob:
 
 def best_variants(known_variants: dict[str, list[str]]) -> dict[str, str]:
     """The ``best`` preset over the effects that take a variant, checked against them."""
-    from realtime.presets import PRESETS
-
     best = {effect: PRESETS[BEST].get(effect, SEED) for effect in sorted(known_variants)}
     for effect, name in best.items():
         if name not in known_variants[effect]:
@@ -114,10 +116,6 @@ def budget_job(study, label: str, scene, size, refs: list[str], add,
                            {"variants": variants, "geometry": study.geometry})
         keys.append((name, add(spec, label if name == SEED else f"{label} {name}")))
         if name == SEED and tuned_knobs:
-            from experiments.study.knobs import overrides_of
-            from experiments.study.tuning import TUNED_VARIANT
-            from scene.loading import with_overrides
-
             tuned = with_overrides(scene, overrides_of(tuned_knobs), "tuned knobs")
             spec = render_spec("realtime", tuned, size,
                                {"variants": variants, "geometry": study.geometry})

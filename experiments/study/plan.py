@@ -26,7 +26,10 @@ from experiments.measure import effects as effect_definitions
 from experiments.measure import metrics
 from experiments.runs.cache import content_key, modules_version, render_spec
 from experiments.study.budget import budget_job
+from experiments.study.knobs import overrides_of
 from experiments.study.study_file import Study
+from experiments.study.tuning import TUNED_VARIANT
+from realtime.presets import PRESETS
 from scene.loading import with_overrides
 
 BASELINE = ""  # the ``parameter`` of rows measured at the scene's own values
@@ -131,9 +134,6 @@ def tuned_knobs(by_effect: dict) -> dict:
 def tuned_evaluation(study, label, effect, scene, size, knobs, seed_variants, refs, add,
                      metrics_code) -> Evaluation:
     """The ``seed_tuned`` evaluation of one effect: the all-seed render with its knobs."""
-    from experiments.study.knobs import overrides_of
-    from experiments.study.tuning import TUNED_VARIANT
-
     tuned_scene = with_overrides(scene, overrides_of(knobs), f"{study.source}: tuned knobs")
     rt = add(render_spec("realtime", tuned_scene, size,
                          {"variants": dict(seed_variants), "geometry": study.geometry}),
@@ -149,8 +149,6 @@ def configuration(variant: str, effect: str, seed_variants: dict[str, str]) -> d
     """Every effect -> variant of the render measured as ``variant`` of ``effect``: the seed
     but for that one effect, or a whole preset (``preset:<name>``)."""
     if variant.startswith(PRESET_LABEL):
-        from realtime.presets import PRESETS
-
         preset = PRESETS[variant[len(PRESET_LABEL):]]
         return {e: preset.get(e, "seed") for e in seed_variants}
     return {**seed_variants, effect: variant} if variant != "seed" else dict(seed_variants)

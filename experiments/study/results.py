@@ -30,7 +30,8 @@ from pathlib import Path
 import pandas as pd
 
 from experiments.measure.flags import worse_than_seed
-from scene.images import atomic_write, read_json, write_json
+from scene.errors import UserError
+from scene.files import atomic_write, read_json, write_json
 
 COLUMNS = ("study", "scene", "effect", "variant", "parameter", "value", "metric", "score",
            "noise_floor", "resolved", "worse_than_seed", "higher_is_better", "realtime_ms",
@@ -89,21 +90,15 @@ def write_results(out_dir, rows: list[dict]) -> pd.DataFrame:
 def read_results(out_dir) -> pd.DataFrame:
     path = Path(out_dir) / "results.parquet"
     if not path.is_file():
-        from scene.errors import UserError
-
         raise UserError(f"{path}: no results here; run `waterbench study run` first")
     try:
         table = pd.read_parquet(path)
     except (OSError, ValueError, RuntimeError) as error:  # truncated or not parquet
-        from scene.errors import UserError
-
         raise UserError(f"{path}: not a readable results table ({str(error)[:120]}); run "
                         "`waterbench study run` again to rewrite it") from None
     missing = [c for c in ("scene", "effect", "variant", "metric", "score", "parameter",
                            "value") if c not in table]
     if missing:
-        from scene.errors import UserError
-
         raise UserError(f"{path}: column {missing[0]}: missing (not a waterbench results "
                         "table)")
     table["parameter"] = table["parameter"].fillna("")

@@ -39,6 +39,7 @@ from pathlib import Path
 
 import pandas as pd
 
+import realtime
 from experiments.measure.effects import EFFECTS, compare_dirs
 from experiments.measure.metrics import METRICS, resolved
 from experiments.runs import failures
@@ -49,8 +50,10 @@ from experiments.runs.progress import StudyProgress
 from experiments.study import budget, results
 from experiments.study.plan import Evaluation, Plan, make_plan
 from experiments.study.study_file import Study
+from experiments.study.tuning import study_tunings, write_tuning_summary
 from realtime.texture_memory import check_spec_fits
-from scene.images import write_json
+from reference.memory import check_spec_fits as check_reference_fits
+from scene.files import write_json
 
 
 @dataclass
@@ -69,8 +72,6 @@ class RunSummary:
 
 
 def known_variants() -> dict[str, list[str]]:
-    import realtime
-
     return realtime.effect_variants()
 
 
@@ -100,8 +101,6 @@ def _run_study(study: Study, out_dir, *, executor, workers, scheduler, cache_dir
             tmp.unlink(missing_ok=True)
     records = failures.read_records(out_dir)  # earlier runs' failures: tried again below
     write_study_info(out_dir, study, cache_dir, records)
-    from experiments.study.tuning import study_tunings, write_tuning_summary
-
     known = variants if variants is not None else known_variants()
     plan = make_plan(study, known)
     if announce is not None:  # e.g. how many renders are missing: said before tuning renders
@@ -119,8 +118,6 @@ def _run_study(study: Study, out_dir, *, executor, workers, scheduler, cache_dir
         if plan.renders[key]["renderer"] == "realtime":
             check_spec_fits(plan.renders[key])
         else:
-            from reference.memory import check_spec_fits as check_reference_fits
-
             check_reference_fits(plan.renders[key])
     ready = {k for k in plan.renders if k not in needed}
     waiting = list(todo)

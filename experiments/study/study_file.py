@@ -24,6 +24,9 @@ file and the dotted key, which the command line prints as one line with exit sta
 
     [variants]                        # real-time variants per effect; default ["seed"]
     fresnel = ["seed", "schlick"]
+    caustics = "all"                  # every shipped variant of the effect: seed, then by name
+                                      # (realtime.effect_variants()); or, instead of the table,
+                                      # variants = "all" at the top: every effect's, likewise
 
     [[sweeps]]                        # one parameter at a time, every other at the scene's value
     parameter = "water.waves.0.amplitude"
@@ -45,6 +48,12 @@ from pathlib import Path
 
 from experiments.measure.effects import EFFECTS
 from experiments.measure.metrics import METRICS
+from experiments.study.knobs import TUNABLE_EFFECTS
+from experiments.study.study_checks import string_list, typed
+from experiments.study.sweeps import Sweep, parse_sweep
+from experiments.study.tuner import DEFAULT_EVALUATIONS
+from realtime.presets import PRESETS
+from realtime.variants import effect_variants
 from scene.errors import SceneError, UserError
 from scene.loading import load_scene, shipped_scenes, with_overrides
 from scene.model import Scene
@@ -56,7 +65,7 @@ GEOMETRIES = ("auto", "tessellation", "grid")
 _KEYS = {"name", "description", "scenes", "effects", "size", "quality", "seeds", "geometry",
          "metrics", "overrides", "variants", "sweeps", "budget", "presets", "tune",
          "tune_on", "tune_evaluations"}
-_SWEEP_KEYS = {"parameter", "values", "effects", "scenes"}
+ALL = "all"  # ``variants = "all"``: every shipped variant
 
 
 class StudyError(UserError):
@@ -65,14 +74,6 @@ class StudyError(UserError):
     def __init__(self, source: str, key: str, message: str):
         self.source, self.key, self.message = source, key, message
         super().__init__(f"{source}: {key}: {message}")
-
-
-@dataclass(frozen=True)
-class Sweep:
-    parameter: str
-    values: tuple
-    effects: tuple[str, ...]
-    scenes: tuple[str, ...]
 
 
 @dataclass(frozen=True)
@@ -134,15 +135,15 @@ def study_from_dict(data: dict, source: str = "<study>", base_dir: Path | None =
     for key in data:
         if key not in _KEYS:
             fail(key, f"unknown key (allowed: {', '.join(sorted(_KEYS))})")
-    name = _typed(data.get("name", default_name), str, "name", fail)
-    description = _typed(data.get("description", ""), str, "description", fail)
-    overrides = _typed(data.get("overrides", {}), dict, "overrides", fail)
-    scene_names = _string_list(data.get("scenes"), "scenes", fail, allow_empty=False)
+    name = typed(data.get("name", default_name), str, "name", fail)
+    description = typed(data.get("description", ""), str, "description", fail)
+    overrides = typed(data.get("overrides", {}), dict, "overrides", fail)
+    scene_names = string_list(data.get("scenes"), "scenes", fail, allow_empty=False)
     scenes = {}
     for i, scene_name in enumerate(scene_names):
         scenes[Path(scene_name).stem] = _scene(scene_name, base_dir, overrides, source,
                                                f"scenes[{i}]", fail)
-    effects = _string_list(data.get("effects", list(EFFECTS)), "effects", fail, False)
+    effects = string_list(data.get("effects", list(EFFECTS)), "effects", fail, False)
     for i, effect in enumerate(effects):
         if effect not in EFFECTS:
             fail(f"effects[{i}]", f"unknown effect {effect!r} (known: {', '.join(EFFECTS)})")
@@ -153,10 +154,10 @@ def study_from_dict(data: dict, source: str = "<study>", base_dir: Path | None =
                            for v in size)):
             fail("size", "expected [width, height], integers from 16 to 16384")
         size = (size[0], size[1])
-    quality = _typed(data.get("quality", "standard"), str, "quality", fail)
+    quality = typed(data.get("quality", "standard"), str, "quality", fail)
     if quality not in QUALITIES:
         fail("quality", f"must be one of {', '.join(QUALITIES)}")
-    geometry = _typed(data.get("geometry", "auto"), str, "geometry", fail)
+    geometry = typed(data.get("geometry", "auto"), str, "geometry", fail)
     if geometry not in GEOMETRIES:
         fail("geometry", f"must be one of {', '.join(GEOMETRIES)}")
     seeds = data.get("seeds", [0, 1])
@@ -166,22 +167,18 @@ def study_from_dict(data: dict, source: str = "<study>", base_dir: Path | None =
         fail("seeds", "expected two different non-negative integers")
     variants = _variants(data.get("variants", {}), effects, known_variants, fail)
     metrics = _metrics(data.get("metrics"), effects, fail)
-    budget = _typed(data.get("budget", False), bool, "budget", fail)
+    budget = typed(data.get("budget", False), bool, "budget", fail)
     presets = _presets(data.get("presets", []), fail)
-    from experiments.study.tuning import parse_tune_keys
-
-    tune, tune_on, tune_evaluations = parse_tune_keys(data, effects, scenes, fail)
-    sweeps = tuple(_sweep(s, i, scenes, effects, overrides, source, fail)
-                   for i, s in enumerate(_typed(data.get("sweeps", []), list, "sweeps", fail)))
+    tune, tune_on, tune_evaluations = _tune_keys(data, effects, scenes, fail)
+    sweeps = tuple(parse_sweep(s, i, scenes, effects, overrides, source, fail)
+                   for i, s in enumerate(typed(data.get("sweeps", []), list, "sweeps", fail)))
     return Study(name, description, source, scenes, tuple(effects), variants, sweeps, size,
                  quality, (seeds[0], seeds[1]), geometry, metrics, budget, presets, tune,
                  tune_on, tune_evaluations)
 
 
 def _presets(names, fail) -> tuple[str, ...]:
-    from realtime.presets import PRESETS
-
-    names = _string_list(names, "presets", fail)
+    names = string_list(names, "presets", fail)
     for i, name in enumerate(names):
         if name not in PRESETS or name == "seed":
             fail(f"presets[{i}]", f"unknown preset {name!r} (known: "
@@ -190,22 +187,26 @@ def _presets(names, fail) -> tuple[str, ...]:
     return tuple(names)
 
 
-def _typed(value, kind, key, fail):
-    if not isinstance(value, kind) or isinstance(value, bool) and kind is not bool:
-        fail(key, f"expected {'a table' if kind is dict else f'a {kind.__name__}'}")
-    return value
-
-
-def _string_list(value, key, fail, allow_empty=True) -> list[str]:
-    if value is None:
-        fail(key, "missing")
-    if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
-        fail(key, "expected a list of strings")
-    if not value and not allow_empty:
-        fail(key, "must not be empty")
-    if len(set(value)) != len(value):
-        fail(key, "contains a name twice")
-    return value
+def _tune_keys(data: dict, effects, scenes, fail) -> tuple[tuple[str, ...], str, int]:
+    """A study's ``tune``, ``tune_on`` and ``tune_evaluations``, checked (``fail(key,
+    message)`` raises the study's error)."""
+    names = string_list(data.get("tune", []), "tune", fail)
+    for i, effect in enumerate(names):
+        if effect not in effects:
+            fail(f"tune[{i}]", f"{effect!r} is not among the study's effects")
+        if effect not in TUNABLE_EFFECTS:
+            fail(f"tune[{i}]", f"effect {effect!r} has no knobs to tune (effects with knobs: "
+                               f"{', '.join(TUNABLE_EFFECTS)})")
+    tune_on = typed(data.get("tune_on", ""), str, "tune_on", fail)
+    if tune_on and tune_on not in scenes:
+        fail("tune_on", f"{tune_on!r} is not among the study's scenes ({', '.join(scenes)})")
+    if tune_on and not names:
+        fail("tune_on", "needs `tune`, the effects to tune")
+    evaluations = typed(data.get("tune_evaluations", DEFAULT_EVALUATIONS), int,
+                         "tune_evaluations", fail)
+    if not 1 <= evaluations <= 100_000:
+        fail("tune_evaluations", "expected an integer from 1 to 100000")
+    return tuple(names), tune_on, evaluations
 
 
 def _scene(name, base_dir, overrides, source, key, fail) -> Scene:
@@ -219,13 +220,24 @@ def _scene(name, base_dir, overrides, source, key, fail) -> Scene:
 
 
 def _variants(table, effects, known, fail) -> dict[str, tuple[str, ...]]:
-    _typed(table, dict, "variants", fail)
+    """Effect -> variant names; ``"all"`` (for the table or one effect) is every variant of
+    ``known`` (default: the shipped ones, ``realtime.effect_variants()``)."""
+    if known is None and (table == ALL or isinstance(table, dict) and ALL in table.values()):
+        known = effect_variants()
+    if table == ALL:
+        table = {effect: ALL for effect in effects}
+    if not isinstance(table, dict):
+        fail("variants", f'expected a table, or "{ALL}"')
     result = {effect: ("seed",) for effect in effects}
     for effect, names in table.items():
         key = f"variants.{effect}"
         if effect not in effects:
             fail(key, "effect is not among the study's effects")
-        names = _string_list(names, key, fail, allow_empty=False)
+        if names == ALL:
+            names = list(known.get(effect, ["seed"]))
+        elif isinstance(names, str):
+            fail(key, f'expected a list of variant names, or "{ALL}"')
+        names = string_list(names, key, fail, allow_empty=False)
         if known is not None:
             for name in names:
                 if name not in known.get(effect, ["seed"]):
@@ -238,7 +250,7 @@ def _variants(table, effects, known, fail) -> dict[str, tuple[str, ...]]:
 def _metrics(names, effects, fail) -> dict[str, tuple[str, ...]]:
     if names is None:
         return {effect: EFFECTS[effect].metrics for effect in effects}
-    names = _string_list(names, "metrics", fail, allow_empty=False)
+    names = string_list(names, "metrics", fail, allow_empty=False)
     for i, name in enumerate(names):
         if name not in METRICS:
             fail(f"metrics[{i}]", f"unknown metric {name!r} (known: {', '.join(METRICS)})")
@@ -249,33 +261,3 @@ def _metrics(names, effects, fail) -> dict[str, tuple[str, ...]]:
             fail("metrics", f"none applies to effect {effect} "
                             f"(it has {', '.join(EFFECTS[effect].metrics)})")
     return chosen
-
-
-def _sweep(table, i, scenes, effects, overrides, source, fail) -> Sweep:
-    key = f"sweeps[{i}]"
-    _typed(table, dict, key, fail)
-    for k in table:
-        if k not in _SWEEP_KEYS:
-            fail(f"{key}.{k}", f"unknown key (allowed: {', '.join(sorted(_SWEEP_KEYS))})")
-    if "parameter" not in table:
-        fail(f"{key}.parameter", "missing")
-    parameter = _typed(table["parameter"], str, f"{key}.parameter", fail)
-    values = table.get("values")
-    if not isinstance(values, list) or not values:
-        fail(f"{key}.values", "expected a non-empty list")
-    sweep_effects = _string_list(table.get("effects", list(effects)), f"{key}.effects", fail,
-                                 False)
-    for effect in sweep_effects:
-        if effect not in effects:
-            fail(f"{key}.effects", f"{effect!r} is not among the study's effects")
-    sweep_scenes = _string_list(table.get("scenes", list(scenes)), f"{key}.scenes", fail, False)
-    for label in sweep_scenes:
-        if label not in scenes:
-            fail(f"{key}.scenes", f"{label!r} is not among the study's scenes")
-        for j, value in enumerate(values):
-            try:
-                with_overrides(scenes[label], {parameter: value}, source)
-            except SceneError as error:
-                fail(f"{key}.values[{j}]", f"{parameter} = {value!r} in scene {label}: "
-                                           f"{error.message}")
-    return Sweep(parameter, tuple(values), tuple(sweep_effects), tuple(sweep_scenes))

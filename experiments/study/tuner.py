@@ -37,10 +37,12 @@ import numpy as np
 from experiments.measure.effects import EFFECTS, buffers_needed, compare
 from experiments.measure.metrics import METRICS
 from experiments.study.knobs import choose_knobs, overrides_of, search_box
+from realtime.render import render_buffers
+from realtime.variants import resolve_variants
 from scene.errors import UserError
 from scene.loading import with_overrides
 
-DEFAULT_EVALUATIONS = 150  # about a minute at 128x128 on 2 cores (0.3-0.4 s a render)
+DEFAULT_EVALUATIONS = 150  # real-time renders per tune (``tune_evaluations``, ``--evaluations``)
 METHOD = "Powell"
 XTOL, FTOL = 1e-3, 1e-5  # on the unit cube; on the error
 
@@ -159,9 +161,6 @@ def tune_knobs(scene, effect: str, reference: dict, *, size, knobs=None,
 def score_of(scene, effect: str, metric: str, knobs: dict, reference: dict, size,
              geometry: str = "auto") -> float:
     """The effect's ``metric`` of the all-seed real-time render of ``scene`` with ``knobs``."""
-    from realtime.render import render_buffers
-    from realtime.variants import resolve_variants
-
     tuned = with_overrides(scene, overrides_of(knobs), "tune")
     seeds = {name: "seed" for name in resolve_variants(None)}
     buffers, _ = render_buffers(tuned, size=size, variants=seeds, geometry=geometry,

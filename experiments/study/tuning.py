@@ -37,15 +37,14 @@ from experiments.runs.cache import (
     render_dir,
     render_spec,
 )
+from experiments.runs.progress import StudyProgress
 from experiments.study import knobs, tuner
-from experiments.study.knobs import TUNABLE_EFFECTS
 from experiments.study.tuner import (
-    DEFAULT_EVALUATIONS,
     TuneResult,
     reference_buffers_needed,
     tune_knobs,
 )
-from scene.images import ImageFileError, read_json, write_json
+from scene.files import UnreadableFileError, read_json, write_json
 from scene.loading import to_dict
 
 TUNED_VARIANT = "seed_tuned"
@@ -86,11 +85,11 @@ def cached_tune(label: str, scene, effect: str, ref_spec: dict, size, cache_dir,
     done, known_path = folder / f"{key}.json", folder / f".{key}.known.json"
     try:
         return TuneResult.from_json(read_json(done))
-    except (ImageFileError, TypeError):
+    except (UnreadableFileError, TypeError):
         pass  # absent, or damaged: tuned again
     try:
         known = read_json(known_path)
-    except ImageFileError:
+    except UnreadableFileError:
         known = {}
     result = tune_knobs(scene, effect, reference_buffers(effect, ref_spec, cache_dir),
                         size=size, evaluations=evaluations, geometry=geometry,
@@ -102,37 +101,11 @@ def cached_tune(label: str, scene, effect: str, ref_spec: dict, size, cache_dir,
     return result
 
 
-def parse_tune_keys(data: dict, effects, scenes, fail) -> tuple[tuple[str, ...], str, int]:
-    """A study's ``tune``, ``tune_on`` and ``tune_evaluations``, checked (``fail(key,
-    message)`` raises the study's error)."""
-    from experiments.study.study_file import _string_list, _typed
-
-    names = _string_list(data.get("tune", []), "tune", fail)
-    for i, effect in enumerate(names):
-        if effect not in effects:
-            fail(f"tune[{i}]", f"{effect!r} is not among the study's effects")
-        if effect not in TUNABLE_EFFECTS:
-            fail(f"tune[{i}]", f"effect {effect!r} has no knobs to tune (effects with knobs: "
-                               f"{', '.join(TUNABLE_EFFECTS)})")
-    tune_on = _typed(data.get("tune_on", ""), str, "tune_on", fail)
-    if tune_on and tune_on not in scenes:
-        fail("tune_on", f"{tune_on!r} is not among the study's scenes ({', '.join(scenes)})")
-    if tune_on and not names:
-        fail("tune_on", "needs `tune`, the effects to tune")
-    evaluations = _typed(data.get("tune_evaluations", DEFAULT_EVALUATIONS), int,
-                         "tune_evaluations", fail)
-    if not 1 <= evaluations <= 100_000:
-        fail("tune_evaluations", "expected an integer from 1 to 100000")
-    return tuple(names), tune_on, evaluations
-
-
 def study_tunings(study, cache_dir, show_progress: bool = False) -> dict:
     """(scene label, effect) -> the ``TuneResult`` whose knobs that scene's ``seed_tuned``
     rows use (fitted on ``study.tune_on`` when set, else on the scene itself)."""
     if not study.tune:
         return {}
-    from experiments.runs.progress import StudyProgress
-
     labels = [study.tune_on] if study.tune_on else list(study.scenes)
     budget = study.tune_evaluations
     fitted = {}
