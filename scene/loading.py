@@ -8,8 +8,10 @@ that validate one by one but cannot make a picture (``scene.renderable``): wave 
 the pool's floor, a camera below the floor, in a solid or under water, a sun below the
 horizon. A render's ``meta.json`` (``resolved_scene``) loads like a TOML file.
 ``to_dict`` and ``dump_toml`` write a scene back so that ``load(dump(scene)) == scene``.
-``with_overrides`` also takes derived keys that set several fields at once:
-``camera.distance`` (m) moves the eye along its line of sight.
+``with_overrides`` also takes derived keys that set several fields at once
+(``scene.derived_keys``): ``camera.distance`` (m) moves the eye along its line of sight;
+``camera.elevation_deg``, ``camera.azimuth_deg``, ``sun.elevation_deg`` and ``sun.azimuth_deg``
+set one angle of the view or of the sun and keep the rest (``scene.conventions``).
 """
 
 from __future__ import annotations
@@ -24,6 +26,7 @@ from pathlib import Path
 
 import tomli_w
 
+from scene.derived_keys import DERIVED_KEYS
 from scene.errors import SceneError
 from scene.model import Scene
 from scene.renderable import check_renderable
@@ -127,25 +130,6 @@ def with_overrides(scene: Scene, overrides: dict[str, object], source: str = "ov
         else:
             raise SceneError(source, dotted, "no such key in the scene")
     return scene_from_dict(data, source)
-
-
-def _set_camera_distance(data: dict, value, source: str, key: str) -> None:
-    """``camera.distance``: move the eye along its line of sight so that it is ``value``
-    metres from the target (the view direction, and so the angles of the view, are kept)."""
-    if isinstance(value, bool) or not isinstance(value, int | float) or not value > 0 \
-            or not math.isfinite(value):
-        raise SceneError(source, key, f"expected a positive distance in metres, got {_show(value)}")
-    camera = data["camera"]
-    target, position = camera["target"], camera["position"]
-    scale = value / math.dist(position, target)  # the eye never sits on its target
-    moved = [t + (p - t) * scale for p, t in zip(position, target)]
-    if not all(math.isfinite(v) for v in moved):
-        raise SceneError(source, key, f"{value!r} m puts the camera out of range")
-    camera["position"] = moved
-
-
-# Override keys that are no field of the scene but set several fields consistently.
-DERIVED_KEYS = {"camera.distance": _set_camera_distance}
 
 
 def _build(cls, data, source: str, prefix: str):
