@@ -3,8 +3,9 @@
 - ``study run STUDY --out DIR [--executor local|dask] [--scheduler ADDRESS] [--workers N]
   [--dry-run]``: STUDY is a shipped study's name (smoke, default, paper) or a TOML file. Before
   it renders it prints how many renders are missing and about how long they take, from the
-  wall times of the renders already cached (``experiments.runs.estimate``); ``--dry-run`` prints
-  that and stops, writing nothing. Its last lines name every (scene, effect, variant, metric)
+  wall times of the renders already cached (``experiments.runs.estimate``), and for a study
+  with a ``[population]`` its size and how many invalid points were redrawn; ``--dry-run``
+  prints that and stops, writing nothing. Its last lines name every (scene, effect, variant, metric)
   whose score is worse than the seed's beyond the noise floor (``experiments.measure.flags``), one
   line each, then every render that failed with the command that makes it again
   (``experiments.runs.failures``); with a failure it exits 1 once everything else is done.
@@ -32,6 +33,8 @@ from experiments.runs.cache import PACKAGE_ROOT
 from experiments.runs.executors import EXECUTORS, ExecutorError
 from experiments.study import runner
 from experiments.study.plan import make_plan
+from experiments.study.population import population_line
+from experiments.study.population_files import TABLES as POPULATION_TABLES
 from experiments.study.results import read_results
 from experiments.study.study_file import load_study
 from scene.errors import UserError
@@ -70,6 +73,8 @@ def run(
 
     def announce(plan, needed, cache_dir) -> None:
         typer.echo(_missing_line(spec, plan, needed, cache_dir))
+        if spec.population is not None:
+            typer.echo(population_line(spec.population))
         _echo_retries(out, needed)
         if getattr(spec, "tune", ()):
             typer.echo(_tuning_line(spec))
@@ -123,6 +128,8 @@ def _dry_run(spec, out: Path, cache: Path | None, variants) -> None:
     cache_dir = Path(cache) if cache is not None else Path(out) / "renders"
     todo, budget_todo, needed = runner.renders_needed(plan, out, cache_dir)
     typer.echo(_missing_line(spec, plan, needed, cache_dir))
+    if spec.population is not None:
+        typer.echo(population_line(spec.population))
     _echo_retries(out, needed)
     typer.echo(f"{len(todo)} of {len(plan.evaluations)} comparisons and "
                f"{len(budget_todo)} of {len(plan.budgets)} error budgets to compute "
@@ -156,6 +163,9 @@ def figures(out: Path = typer.Argument(..., help="a study output directory")) ->
     if (out / "figures" / "budget.md").is_file():
         typer.echo(f"error budget: {out / 'figures' / 'budget.md'} and "
                    f"{out / 'figures' / 'budget.tex'}")
+    if (out / "figures" / "population.md").is_file():
+        typer.echo(f"population table: {out / 'figures' / 'population.md'} and "
+                   f"{out / 'figures' / 'population.tex'}")
 
 
 def _figure_inputs(out: Path) -> str:
@@ -163,7 +173,9 @@ def _figure_inputs(out: Path) -> str:
     study.json (whose rows name the cached renders by content key) and the code of
     ``experiments``."""
     digest = hashlib.sha256()
-    for path in [out / name for name in ("results.parquet", "budget.parquet", "study.json")] \
+    inputs = ("results.parquet", "budget.parquet", "study.json",
+              *(f"{table}.parquet" for table in POPULATION_TABLES))
+    for path in [out / name for name in inputs] \
             + sorted((PACKAGE_ROOT / "experiments").rglob("*.py")):
         digest.update(path.name.encode() + b"\0")
         digest.update(path.read_bytes() if path.is_file() else b"(none)")

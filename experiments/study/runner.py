@@ -9,6 +9,11 @@ Layout of an output directory ``OUT``::
     OUT/budget_rows/<key>.json    one scene's error budget (``experiments.study.budget``)
     OUT/budget.parquet, .csv      the budget rows of the current plan, when the study asks
     OUT/tuning.json               the seed_tuned knobs per scene and effect (study ``tune``)
+    OUT/population/               a population's scene files and design.csv
+                                  (``experiments.study.population_files``), written first
+    OUT/population.parquet, .csv  and population_summary, largest_source, sensitivity: its
+                                  statistics from the results and the budget
+                                  (``experiments.study.population_tables``), written last
     OUT/failures/, failures.csv   the renders that failed (``experiments.runs.failures``)
 
 One run at a time holds ``OUT/.lock`` (``experiments.runs.lock.StudyLock``: the owner's pid and
@@ -49,6 +54,7 @@ from experiments.runs.lock import StudyLock
 from experiments.runs.progress import StudyProgress
 from experiments.study import budget, results
 from experiments.study.plan import Evaluation, Plan, make_plan
+from experiments.study.population_files import population_dir, write_population_files
 from experiments.study.study_file import Study
 from experiments.study.tuning import study_tunings, write_tuning_summary
 from realtime.texture_memory import check_spec_fits
@@ -96,11 +102,13 @@ def _run_study(study: Study, out_dir, *, executor, workers, scheduler, cache_dir
     out_dir.mkdir(parents=True, exist_ok=True)
     cache_dir.mkdir(parents=True, exist_ok=True)
     clean_partials(cache_dir)
-    for folder in (out_dir, out_dir / "rows", out_dir / "budget_rows", out_dir / "figures"):
+    for folder in (out_dir, out_dir / "rows", out_dir / "budget_rows", out_dir / "figures",
+                   population_dir(out_dir)):
         for tmp in folder.glob(".*.part"):  # files a killed write left (scene.images)
             tmp.unlink(missing_ok=True)
     records = failures.read_records(out_dir)  # earlier runs' failures: tried again below
     write_study_info(out_dir, study, cache_dir, records)
+    write_population_files(out_dir, study)
     known = variants if variants is not None else known_variants()
     plan = make_plan(study, known)
     if announce is not None:  # e.g. how many renders are missing: said before tuning renders
@@ -182,6 +190,11 @@ def _run_study(study: Study, out_dir, *, executor, workers, scheduler, cache_dir
             records = {k: r for k, r in records.items()
                        if k in needed and not is_cached(cache_dir, plan.renders[k])}
             shown = write_study_info(out_dir, study, cache_dir, records)
+    if study.population is not None:  # its statistics, from the results just written (an
+        # interrupted run leaves them to the next, which recomputes them from its results)
+        from experiments.study import population_tables  # heavy: scipy.stats, SALib
+
+        population_tables.write_population_tables(out_dir)
     return RunSummary(out_dir, cache_dir, table, len(needed) - failed, cached, evaluated,
                       len(plan.evaluations) - len(todo), time.perf_counter() - start,
                       budgets_missing - len(budget_todo) - skipped_budgets, tuple(shown),

@@ -22,6 +22,12 @@ file and the dotted key, which the command line prints as one line with exit sta
     tune_on = "pool"                  # optional: fit on this scene, evaluate on every one
     tune_evaluations = 150            # real-time renders per tune (default 150)
 
+    [population]                      # scenes p000, p001, ... drawn around a base scene,
+    count = 64                        # every key: experiments.study.population; with a
+    base = "pool"                     # population, `scenes` is optional
+    [population.ranges]
+    "sun.elevation_deg" = [15.0, 85.0]
+
     [variants]                        # real-time variants per effect; default ["seed"]
     fresnel = ["seed", "schlick"]
     caustics = "all"                  # every shipped variant of the effect: seed, then by name
@@ -49,6 +55,7 @@ from pathlib import Path
 from experiments.measure.effects import EFFECTS
 from experiments.measure.metrics import METRICS
 from experiments.study.knobs import TUNABLE_EFFECTS
+from experiments.study.population import Population, parse_population
 from experiments.study.study_checks import string_list, typed
 from experiments.study.sweeps import Sweep, parse_sweep
 from experiments.study.tuner import DEFAULT_EVALUATIONS
@@ -64,7 +71,7 @@ QUALITIES = ("preview", "standard", "paper")
 GEOMETRIES = ("auto", "tessellation", "grid")
 _KEYS = {"name", "description", "scenes", "effects", "size", "quality", "seeds", "geometry",
          "metrics", "overrides", "variants", "sweeps", "budget", "presets", "tune",
-         "tune_on", "tune_evaluations"}
+         "tune_on", "tune_evaluations", "population"}
 ALL = "all"  # ``variants = "all"``: every shipped variant
 
 
@@ -81,7 +88,8 @@ class Study:
     name: str
     description: str
     source: str
-    scenes: dict[str, Scene]  # label -> scene with the study's overrides applied
+    scenes: dict[str, Scene]  # label -> scene with the study's overrides applied, the
+    # scenes of `scenes` first, then the population's
     effects: tuple[str, ...]
     variants: dict[str, tuple[str, ...]]
     sweeps: tuple[Sweep, ...]
@@ -95,6 +103,7 @@ class Study:
     tune: tuple[str, ...] = ()  # effects whose seed knobs are tuned (seed_tuned rows)
     tune_on: str = ""  # the scene the knobs are fitted on ("": each scene on itself)
     tune_evaluations: int = 150
+    population: Population | None = None  # the drawn scenes' settings and values
 
     def scene_size(self, label: str) -> tuple[int, int]:
         return self.size or tuple(self.scenes[label].camera.resolution)
@@ -138,11 +147,19 @@ def study_from_dict(data: dict, source: str = "<study>", base_dir: Path | None =
     name = typed(data.get("name", default_name), str, "name", fail)
     description = typed(data.get("description", ""), str, "description", fail)
     overrides = typed(data.get("overrides", {}), dict, "overrides", fail)
-    scene_names = string_list(data.get("scenes"), "scenes", fail, allow_empty=False)
+    drawn = "population" in data  # then `scenes` is optional
+    scene_names = string_list(data.get("scenes", [] if drawn else None), "scenes", fail,
+                              allow_empty=drawn)
     scenes = {}
     for i, scene_name in enumerate(scene_names):
         scenes[Path(scene_name).stem] = _scene(scene_name, base_dir, overrides, source,
                                                f"scenes[{i}]", fail)
+    population = None
+    if drawn:
+        population, drawn_scenes = parse_population(
+            data["population"], set(scenes), lambda name, key: _scene(
+                name, base_dir, overrides, source, key, fail), overrides, source, fail)
+        scenes.update(drawn_scenes)
     effects = string_list(data.get("effects", list(EFFECTS)), "effects", fail, False)
     for i, effect in enumerate(effects):
         if effect not in EFFECTS:
@@ -174,7 +191,7 @@ def study_from_dict(data: dict, source: str = "<study>", base_dir: Path | None =
                    for i, s in enumerate(typed(data.get("sweeps", []), list, "sweeps", fail)))
     return Study(name, description, source, scenes, tuple(effects), variants, sweeps, size,
                  quality, (seeds[0], seeds[1]), geometry, metrics, budget, presets, tune,
-                 tune_on, tune_evaluations)
+                 tune_on, tune_evaluations, population)
 
 
 def _presets(names, fail) -> tuple[str, ...]:
