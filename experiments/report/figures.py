@@ -12,7 +12,10 @@ Written to ``OUT/figures/``, each as PDF (TrueType fonts embedded, ``pdf.fonttyp
 - ``summary.md`` and ``summary.tex``: the long summary table, every metric (for an appendix;
   ``experiments.report.tables``);
 - ``paper.md`` and ``paper.tex``: the paper table, one row per scene and configuration, one
-  column per effect's primary metric with its noise floor (``experiments.report.paper_table``).
+  column per effect's primary metric with its noise floor (``experiments.report.paper_table``);
+- ``population_*``, ``population.md|tex``, ``largest_source.md|tex``, ``sensitivity.md|tex``:
+  statistics over a population of random scenes, when the study drew one
+  (``OUT/population_summary.parquet``; ``experiments.report.population_figures``).
 
 Cells and points that a failed render left out (``study.json``'s ``failures``,
 ``experiments.runs.failures``) read ``failed`` in every table and are named in a note on the
@@ -34,6 +37,8 @@ from experiments.measure.effects import EFFECTS, load_buffers
 from experiments.report.budget_figures import budget_figures
 from experiments.report.figure_files import print_style, save_figure
 from experiments.report.paper_table import paper_cells, to_paper_latex, to_paper_markdown
+from experiments.report.population_figures import population_figures
+from experiments.report.population_table import SUMMARY as POPULATION_SUMMARY
 from experiments.report.sweep_figures import sweep_figure
 from experiments.report.tables import summary_table, to_latex, to_markdown
 from experiments.runs.failures import missing_budgets, missing_cells, study_failures
@@ -82,6 +87,8 @@ def _make_figures(out_dir: Path) -> list[Path]:
         written += save_figure(sweep_figure(table, parameter, missing),
                                figures_dir / f"sweep_{_slug(parameter)}")
     written += budget_figures(out_dir, figures_dir, missing_budgets(failures))
+    if (out_dir / POPULATION_SUMMARY).is_file():
+        written += population_figures(out_dir, figures_dir)
     return written
 
 
