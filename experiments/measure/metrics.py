@@ -194,9 +194,20 @@ def ciede2000_exposure(reference, mask=None) -> float:
     return 1.0 / top if top > 0.0 else 1.0
 
 
+def _colour():
+    """colour-science, imported without its side effect: on import it turns on numpy's 1.13
+    legacy printing, under which ``str`` of a float64 keeps 12 digits, and so every CSV that
+    pandas writes afterwards would lose precision."""
+    options = np.get_printoptions()
+    import colour
+
+    np.set_printoptions(**options)
+    return colour
+
+
 def ciede2000(test, reference, mask=None, exposure: float | None = None) -> float:
     """Mean CIEDE2000 between linear sRGB images scaled by ``exposure`` into XYZ ~ [0, 1]."""
-    import colour
+    colour = _colour()
 
     test, reference, mask = _check(test, reference, mask)
     if not mask.any():

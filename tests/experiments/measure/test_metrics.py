@@ -3,6 +3,7 @@
 import math
 
 import numpy as np
+import pandas as pd
 import pytest
 from skimage.metrics import structural_similarity
 
@@ -129,3 +130,13 @@ def test_resolved_uses_the_direction_of_each_metric():
     assert not m.resolved("ssim", 0.995, 0.99)
     assert m.resolved("psnr", 30.0, math.inf)
     assert not m.resolved("mae", math.nan, 0.01)
+
+
+def test_scoring_ciede2000_leaves_csv_numbers_at_full_precision(tmp_path):
+    # colour-science turns on numpy's 1.13 legacy printing when imported (12 digits in str)
+    image = np.full((4, 4, 3), 0.25)
+    m.ciede2000(image, image * 1.1)
+    assert np.get_printoptions()["legacy"] is False
+    value = 56.21943450158030
+    pd.DataFrame({"x": [value]}).to_csv(tmp_path / "x.csv", index=False)
+    assert float((tmp_path / "x.csv").read_text().split()[1]) == value

@@ -87,6 +87,7 @@ def cluster(tmp_path_factory):
             log.close()
 
 
+@pytest.mark.slow  # three dask processes start, each importing dask and the harness
 def test_a_population_runs_on_two_dask_worker_processes(tmp_path, cluster, monkeypatch):
     address, workers = cluster
     assert len(workers) == 2
