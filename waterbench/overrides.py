@@ -1,7 +1,8 @@
 """``--set KEY=VALUE``: scene overrides on the command line, shared by every command.
 
 KEY is a dotted scene key as the studies' sweeps write it (``water.waves.0.amplitude``,
-``camera.position.1``, ``realtime.caustic_map_size``, the derived ``camera.distance``); VALUE
+``camera.position.1``, ``realtime.caustic_map_size``, or a derived key of
+``scene.derived_keys`` such as ``camera.distance`` or ``sun.elevation_deg``); VALUE
 is a TOML value (``0.1``, ``[0.0, 2.0, 5.0]``, ``"front"``), and a bare word that is no TOML
 value is taken as a string (``--set realtime.shadow_culling=front``). The overridden scene is
 validated like a file (``scene.loading.with_overrides``): a bad key or value is one error
