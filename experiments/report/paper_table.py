@@ -93,7 +93,8 @@ def _grid(cells: pd.DataFrame, cell) -> tuple[list[str], list[list[str]]]:
     return effects, rows
 
 
-def _arrow(metric: str, latex: bool) -> str:
+def direction_arrow(metric: str, latex: bool) -> str:
+    """The metric's better direction: up where higher is better, else down."""
     up = METRICS[metric].higher_is_better
     if latex:
         return r"$\uparrow$" if up else r"$\downarrow$"
@@ -104,7 +105,7 @@ def caption(cells: pd.DataFrame, latex: bool = False) -> str:
     """What each column measures and how to read a cell."""
     metrics = dict(zip(cells.effect, cells.metric))
     columns = "; ".join(
-        f"{effect}: {metric_label(metrics[effect])} {_arrow(metrics[effect], latex)}"
+        f"{effect}: {metric_label(metrics[effect])} {direction_arrow(metrics[effect], latex)}"
         for effect in EFFECTS if effect in metrics)
     star, dagger = ("$^*$", r"$^\dagger$") if latex else (UNRESOLVED_MARK, WORSE_MARK)
     arrows = ((r"$\downarrow$", r"$\uparrow$") if latex else ("\u2193", "\u2191"))
@@ -136,7 +137,7 @@ def to_paper_markdown(cells: pd.DataFrame) -> str:
     effects, rows = _grid(cells, cell)
     metrics = dict(zip(cells.effect, cells.metric))
     header = ["scene", "configuration"] + [
-        f"{e}: {metric_label(metrics[e])} {_arrow(metrics[e], False)}"
+        f"{e}: {metric_label(metrics[e])} {direction_arrow(metrics[e], False)}"
         for e in effects]
     lines = ["| " + " | ".join(header) + " |", "|" + "|".join(
         ["---", "---"] + ["---:"] * len(effects)) + "|"]
@@ -156,7 +157,7 @@ def to_paper_latex(cells: pd.DataFrame, label: str = "tab:waterbench") -> str:
     metrics = dict(zip(cells.effect, cells.metric))
     header = ["scene", "configuration"] + [
         f"\\makecell{{{e}\\\\ {latex_cell(metric_label(metrics[e]))} "
-        f"{_arrow(metrics[e], True)}}}" for e in effects]
+        f"{direction_arrow(metrics[e], True)}}}" for e in effects]
     lines = [LATEX_PACKAGES, r"\begin{table}[t]", r"\centering",
              f"\\caption{{{caption(cells, latex=True)}}}", f"\\label{{{label}}}",
              f"\\begin{{tabular}}{{ll{'c' * len(effects)}}}", r"\toprule",

@@ -32,7 +32,7 @@ import pandas as pd
 
 from experiments.measure.effects import EFFECTS
 from experiments.measure.metrics import METRICS
-from experiments.report.paper_table import NOT_MEASURED, column_metrics
+from experiments.report.paper_table import NOT_MEASURED, column_metrics, direction_arrow
 from experiments.report.tables import format_number, latex_cell, metric_label
 from experiments.study.plan import PRESET_LABEL
 from experiments.study.population_files import TABLES
@@ -111,13 +111,6 @@ def significant_sign(row) -> int:
     return 1 if low > 0 else -1 if high < 0 else 0
 
 
-def _arrow(metric: str, latex: bool) -> str:
-    up = METRICS[metric].higher_is_better if metric in METRICS else False
-    if latex:
-        return r"$\uparrow$" if up else r"$\downarrow$"
-    return "\u2191" if up else "\u2193"
-
-
 def population_grid(summary: pd.DataFrame, scenes: int, latex: bool = False
                     ) -> tuple[list[str], list[list[str]]]:
     """(header, rows) of the paper table over ``scenes`` scenes."""
@@ -130,7 +123,7 @@ def population_grid(summary: pd.DataFrame, scenes: int, latex: bool = False
         by_variant = {r.variant: r for r in chosen.itertuples()}
         cells = [_cell(by_variant[v], scenes, latex) if v in by_variant else NOT_MEASURED
                  for v in variants]
-        rows.append([effect, f"{metric_label(metric)} {_arrow(metric, latex)}"] + cells)
+        rows.append([effect, f"{metric_label(metric)} {direction_arrow(metric, latex)}"] + cells)
     return header, rows
 
 

@@ -43,11 +43,11 @@ from experiments.measure.metrics import METRICS, resolved
 from experiments.measure.oracle import BUFFERS, TERMS, improvement, oracle_composite
 from experiments.runs.cache import content_key, modules_version, render_dir, render_spec
 from experiments.study.knobs import overrides_of
-from experiments.study.results import package_versions
+from experiments.study.results import package_versions, write_table
 from experiments.study.tuning import TUNED_VARIANT
 from realtime.presets import PRESETS
 from scene.errors import UserError
-from scene.files import atomic_write, read_json, write_json
+from scene.files import read_json, write_json
 from scene.loading import with_overrides
 
 METRICS_SHOWN = ("ssim", "flip", "ciede2000")
@@ -212,9 +212,7 @@ def collect(jobs, out_dir) -> pd.DataFrame | None:
         table[column] = table[column].astype("float64")
     for column in ("resolved", "higher_is_better"):
         table[column] = table[column].astype("bool")
-    out_dir = Path(out_dir)
-    atomic_write(out_dir / "budget.parquet", lambda tmp: table.to_parquet(tmp, index=False))
-    atomic_write(out_dir / "budget.csv", lambda tmp: table.to_csv(tmp, index=False))
+    write_table(out_dir, "budget", table)
     return table
 
 

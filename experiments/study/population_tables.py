@@ -47,11 +47,10 @@ from experiments.measure.intervals import (
 from experiments.measure.metrics import METRICS
 from experiments.study.budget import ALL, BEST, NONE, ORACLE, SEED, UPGRADE, read_budget
 from experiments.study.population_files import DESIGN_COLUMNS, DESIGN_FILE, TABLES, population_dir
-from experiments.study.results import read_results
+from experiments.study.results import read_results, write_table
 from experiments.study.sensitivity import sensitivity_table
 from experiments.study.tuning import TUNED_VARIANT
 from scene.errors import UserError
-from scene.files import atomic_write
 
 SUMMARY_COLUMNS = ("effect", "variant", "metric", "higher_is_better", "n", "mean",
                    "mean_ci_low", "mean_ci_high", "median", "ci_low", "ci_high",
@@ -180,13 +179,6 @@ def largest_source_table(budget: pd.DataFrame | None, labels) -> pd.DataFrame:
                          "configuration": configuration if source else "", "count": count,
                          "fraction": count / n, "n": n})
     return pd.DataFrame(rows, columns=list(LARGEST_SOURCE_COLUMNS))
-
-
-def write_table(out_dir: Path, name: str, table: pd.DataFrame) -> list[Path]:
-    parquet, csv = out_dir / f"{name}.parquet", out_dir / f"{name}.csv"
-    atomic_write(parquet, lambda tmp: table.to_parquet(tmp, index=False))
-    atomic_write(csv, lambda tmp: table.to_csv(tmp, index=False))
-    return [parquet, csv]
 
 
 def write_population_tables(out_dir) -> list[Path]:

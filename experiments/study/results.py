@@ -73,6 +73,14 @@ def load_rows(out_dir, key: str) -> list[dict]:
     return read_json(rows_path(out_dir, key))
 
 
+def write_table(out_dir, name: str, table: pd.DataFrame) -> list[Path]:
+    """Write ``OUT/<name>.parquet`` and ``OUT/<name>.csv``, each atomically; their paths."""
+    parquet, csv = Path(out_dir) / f"{name}.parquet", Path(out_dir) / f"{name}.csv"
+    atomic_write(parquet, lambda tmp: table.to_parquet(tmp, index=False))
+    atomic_write(csv, lambda tmp: table.to_csv(tmp, index=False))
+    return [parquet, csv]
+
+
 def write_results(out_dir, rows: list[dict]) -> pd.DataFrame:
     """Write ``results.parquet`` and ``results.csv`` (each atomically); returns the table."""
     table = pd.DataFrame(rows, columns=list(COLUMNS))
@@ -81,9 +89,7 @@ def write_results(out_dir, rows: list[dict]) -> pd.DataFrame:
     for column in ("resolved", "higher_is_better"):
         table[column] = table[column].astype("bool")
     table["worse_than_seed"] = worse_than_seed(table)
-    out_dir = Path(out_dir)
-    atomic_write(out_dir / "results.parquet", lambda tmp: table.to_parquet(tmp, index=False))
-    atomic_write(out_dir / "results.csv", lambda tmp: table.to_csv(tmp, index=False))
+    write_table(out_dir, "results", table)
     return table
 
 
