@@ -118,11 +118,7 @@ def compare(effect: Effect, test: dict[str, np.ndarray], reference: dict[str, np
     unknown = [n for n in names if n not in effect.metrics]
     if unknown:
         raise ValueError(f"effect {effect.name} has no metric {', '.join(unknown)}")
-    mask = None
-    if effect.mask is not None:
-        mask = (np.asarray(test[effect.mask]) > 0.5) & (np.asarray(reference[effect.mask]) > 0.5)
-        if mask.ndim == 3:
-            mask = mask[..., 0]
+    mask = effect_mask(effect, test, [reference])
     scores = {}
     for name in names:
         a = test[effect.buffer_for(name)]
@@ -136,6 +132,18 @@ def compare(effect: Effect, test: dict[str, np.ndarray], reference: dict[str, np
         else:
             scores[name] = _SCALAR_FUNCTIONS[name](a, b, mask)
     return scores
+
+
+def effect_mask(effect: Effect, test: dict[str, np.ndarray],
+                references: list[dict[str, np.ndarray]]) -> np.ndarray | None:
+    """Where ``effect`` is compared: the pixels where the test's mask and every reference's
+    are set; ``None`` (every pixel) for an effect without a mask."""
+    if effect.mask is None:
+        return None
+    mask = np.asarray(test[effect.mask]) > 0.5
+    for reference in references:
+        mask = mask & (np.asarray(reference[effect.mask]) > 0.5)
+    return mask[..., 0] if mask.ndim == 3 else mask
 
 
 def buffers_needed(effect: Effect, metric_names=None) -> set[str]:
