@@ -36,7 +36,8 @@ from pathlib import Path
 import typer
 
 from experiments.measure.effects import EFFECTS, buffers_needed, compare_dirs
-from experiments.measure.metrics import METRICS, MetricInputError, resolved
+from experiments.measure.flags import resolved
+from experiments.measure.metrics import METRICS, MetricInputError
 from experiments.measure.render_dirs import SizeMismatch, check_same_size
 from experiments.report.tables import format_number
 from scene.errors import UserError

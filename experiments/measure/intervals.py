@@ -31,7 +31,8 @@ import math
 import numpy as np
 import scipy.stats
 
-from experiments.measure.flags import is_worse
+from experiments.measure.flags import is_worse, is_worse_by_seeds
+from experiments.measure.seed_statistics import parse_values
 
 RESAMPLES = 10_000
 SEED = 0
@@ -133,17 +134,26 @@ def wilcoxon_p(differences) -> float:
     return float(scipy.stats.wilcoxon(nonzero).pvalue)
 
 
-def better_worse_neither(metric: str, score, seed_score, noise_floor, seed_noise_floor=None
+def better_worse_neither(metric: str, score, seed_score, noise_floor, seed_noise_floor=None,
+                         per_seed=None, seed_per_seed=None
                          ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Three bool arrays, one entry per scene: the variant's ``score`` is *better* than the
-    seed's beyond the noise floor, *worse* beyond it, or *neither*.
+    seed's, *worse*, or *neither*, by the worse-than-seed rule of the results table
+    (``experiments.measure.flags``); better is the same rule with the two swapped.
 
-    Worse is ``experiments.measure.flags.is_worse`` (the worse-than-seed flag of the results
-    table: error(score) - error(seed) > error(floor), on the metric's error scale, the larger
-    of the two floors); better is the same rule with the two scores swapped. A missing score or
-    floor, or a metric without an error scale, is neither.
+    With ``per_seed`` and ``seed_per_seed`` (each scene's ``seed_scores`` fields) a scene
+    whose two rows hold per-seed scores of one length is judged by the paired test over the
+    seeds (``flags.is_worse_by_seeds``); otherwise by error(score) - error(seed) >
+    error(floor), the larger of the two floors. A missing score or floor, or a metric without
+    an error scale, is neither.
     """
     worse = np.atleast_1d(is_worse(metric, score, seed_score, noise_floor, seed_noise_floor))
     floors = (seed_noise_floor, noise_floor) if seed_noise_floor is not None else (noise_floor,)
     better = np.atleast_1d(is_worse(metric, seed_score, score, *floors))
+    if per_seed is not None and seed_per_seed is not None:
+        for i, (mine, theirs) in enumerate(zip(per_seed, seed_per_seed)):
+            mine, theirs = parse_values(mine), parse_values(theirs)
+            if mine.size and mine.shape == theirs.shape:
+                worse[i] = is_worse_by_seeds(metric, mine, theirs)
+                better[i] = is_worse_by_seeds(metric, theirs, mine)
     return better, worse, ~(better | worse)

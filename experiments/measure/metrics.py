@@ -262,11 +262,3 @@ def false_light(test, reference, mask=None) -> float:
     dark = mask & (reference <= SHADOW_LIT_LEVEL)
     return _masked_mean(test > SHADOW_LIT_LEVEL, dark) if dark.any() else 0.0
 
-
-def resolved(metric: str, score: float, noise_floor: float) -> bool:
-    """Whether a real-time score is beyond the reference's own seed-to-seed noise floor."""
-    if math.isnan(score) or math.isnan(noise_floor):
-        return False
-    if METRICS[metric].higher_is_better:
-        return bool(score < noise_floor)
-    return bool(score > noise_floor)

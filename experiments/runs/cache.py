@@ -60,7 +60,8 @@ NOT_RENDERING = {Path("realtime/presets.py"), Path("scene/loading.py"),
                  Path("scene/tomlfile.py"), Path("scene/renderable.py"),
                  Path("scene/memory_budget.py"), Path("reference/memory.py"),
                  Path("realtime/texture_memory.py"), Path("reference/bench.py"),
-                 Path("realtime/bench.py"), Path("scene/scenes"), Path("scene/derived_keys.py")}
+                 Path("realtime/bench.py"), Path("scene/scenes"), Path("scene/derived_keys.py"),
+                 Path("reference/validation.py")}
 
 
 @functools.cache

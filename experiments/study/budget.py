@@ -2,25 +2,28 @@
 
 Two kinds of rows, per scene of a study with ``budget = true``, at the scene's own values:
 
-- ``upgrade``: the composite error (SSIM, FLIP, CIEDE2000 of the real-time final image against
-  reference seed 0) of the configurations ``seed`` (every effect seed), ``<effect>=<variant>``
-  (that effect alone at its ``best`` variant, ``realtime.presets``; effects whose best is the
-  seed are left out) and ``best`` (every effect at best), each with its warm frame time and
-  the ratio to the seed's. These are ordinary cached real-time renders: a single-effect one
-  has the same cache key as the study's render of that variant. A study with ``tune`` adds
-  ``seed_tuned`` after ``seed``: every effect seed, with every tuned effect's knobs at their
-  tuned values (``experiments.study.tuning``); its fall is what the settings alone buy.
+- ``upgrade``: the composite error (SSIM, FLIP, CIEDE2000 of the real-time final image, the mean
+  over the reference seeds) of the configurations ``seed`` (every effect seed),
+  ``<effect>=<variant>`` (that effect alone at its ``best`` variant, ``realtime.presets``;
+  effects whose best is the seed are left out) and ``best`` (every effect at best), each with
+  its warm frame time and the ratio to the seed's. These are ordinary cached real-time renders:
+  a single-effect one has the same cache key as the study's render of that variant. A study with
+  ``tune`` adds ``seed_tuned`` after ``seed``: every effect seed, with every tuned effect's
+  knobs at their tuned values (``experiments.study.tuning``); its fall is what the settings
+  alone buy.
 - ``oracle``: the seed's composite recomputed by the composite twin (``oracle:none``, which
   equals the seed's final image where the twin is exact), and with one water-surface term
   (``oracle:fresnel``, ``oracle:reflection``, ``oracle:refraction``, ``oracle:absorption``) or
-  all four (``oracle:all``) taken from the reference (``experiments.measure.oracle``). The reference
-  terms come from the noise-floor seed, so that their noise is independent of the seed-0 image
-  they are scored against.
+  all four (``oracle:all``) taken from the reference (``experiments.measure.oracle``). Scored
+  against seed k, the reference terms come from the next seed, k + 1 (cyclically), so that
+  their noise is independent of the image they are scored against.
 
-Every row has ``noise_floor`` (the same metric between reference seeds 1 and 0), ``resolved``,
-and ``fall``: how much lower the error is than the seed's (SSIM: how much higher), in the
-metric's units; positive means better. Upgrades fall from ``seed``, oracle rows from
-``oracle:none``.
+Every row has ``score`` with its 95% interval over the seeds (``ci_low``, ``ci_high``,
+``seed_scores``), ``noise_floor`` over the pairs of seeds with its interval and
+``noise_floor_exact`` (``experiments.measure.seed_scores``), ``resolved``
+(``experiments.measure.flags``), and ``fall``: how much lower the error is than the seed's
+(SSIM: how much higher), in the metric's units; positive means better. Upgrades fall from
+``seed``, oracle rows from ``oracle:none``.
 
 Rows of a scene are written atomically to ``OUT/budget_rows/<key>.json`` when computed (a
 re-run reuses them); ``OUT/budget.parquet`` and ``OUT/budget.csv`` hold the rows of the
@@ -37,13 +40,16 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from experiments.measure import composite_twin, effects, metrics, oracle
+from experiments.measure import composite_twin, effects, metrics, oracle, seed_scores
 from experiments.measure.effects import EFFECTS, compare, load_buffers
-from experiments.measure.metrics import METRICS, resolved
+from experiments.measure.flags import is_resolved
+from experiments.measure.metrics import METRICS
 from experiments.measure.oracle import BUFFERS, TERMS, improvement, oracle_composite
+from experiments.measure.seed_scores import SeedScore, floors_over_seeds, scores_over_seeds
+from experiments.measure.seed_statistics import format_values, mean_interval
 from experiments.runs.cache import content_key, modules_version, render_dir, render_spec
 from experiments.study.knobs import overrides_of
-from experiments.study.results import package_versions, write_table
+from experiments.study.results import as_flags, as_text, package_versions, write_table
 from experiments.study.tuning import TUNED_VARIANT
 from realtime.presets import PRESETS
 from scene.errors import UserError
@@ -57,7 +63,9 @@ ORACLE_TERMS = {f"oracle:{NONE}": (), **{f"oracle:{term}": (term,) for term in T
                 f"oracle:{ALL}": TERMS}  # configuration -> the terms taken from the reference
 ORACLES = tuple(ORACLE_TERMS)
 COLUMNS = ("study", "scene", "kind", "configuration", "variants", "metric", "score",
-           "noise_floor", "resolved", "higher_is_better", "fall", "realtime_ms",
+           "ci_low", "ci_high", "seed_scores", "noise_floor", "noise_floor_ci_low",
+           "noise_floor_ci_high", "noise_floor_exact", "resolved", "higher_is_better", "fall",
+           "realtime_ms",
            "ratio_to_seed", "realtime_hash", "reference_hash", "noise_hash", "versions")
 
 
@@ -70,15 +78,14 @@ class BudgetJob:
     study: str
     scene: str
     configurations: tuple[tuple[str, str], ...]  # (configuration, real-time key), seed first
-    reference: str  # render keys of the reference seeds
-    noise: str
+    references: tuple[str, ...]  # render keys of the reference seeds, in the study's order
     water_colour: tuple[float, float, float]
     ior: float  # the water's, for composite variants that scale by 1 / eta^2
     key: str
 
     @property
     def renders(self) -> tuple[str, ...]:
-        return tuple(key for _, key in self.configurations) + (self.reference, self.noise)
+        return tuple(key for _, key in self.configurations) + self.references
 
 
 def best_variants(known_variants: dict[str, list[str]]) -> dict[str, str]:
@@ -124,12 +131,13 @@ def budget_job(study, label: str, scene, size, refs: list[str], add,
     ior = float(scene.water.ior)
     key = content_key([study.name, label, "budget", keys, refs, water_colour, ior,
                        METRICS_SHOWN, code_version()])
-    return BudgetJob(study.name, label, tuple(keys), refs[0], refs[1], water_colour, ior, key)
+    return BudgetJob(study.name, label, tuple(keys), tuple(refs), water_colour, ior, key)
 
 
 def code_version() -> str:
     """Hash of the code that computes budget rows, so that a change recomputes them."""
-    return modules_version(sys.modules[__name__], oracle, composite_twin, metrics, effects)
+    return modules_version(sys.modules[__name__], oracle, composite_twin, metrics, effects,
+                           seed_scores)
 
 
 def warm_ms(meta: dict) -> float:
@@ -141,20 +149,27 @@ def budget_rows(job: BudgetJob, renders: dict[str, dict], cache_dir) -> list[dic
     """Every row of one scene's budget, from the cached render directories."""
     composite = EFFECTS["composite"]
     directory = {key: render_dir(cache_dir, renders[key]) for key in job.renders}
-    reference = load_buffers(directory[job.reference], BUFFERS)
-    noise = load_buffers(directory[job.noise], BUFFERS)
-    floors = compare(composite, noise, reference, METRICS_SHOWN)
+    references = [load_buffers(directory[key], BUFFERS) for key in job.references]
+    floors = floors_over_seeds(composite, references, METRICS_SHOWN)
     seed_key = job.configurations[0][1]
-    common = {"study": job.study, "scene": job.scene, "reference_hash": job.reference,
-              "noise_hash": job.noise, "versions": package_versions()}
+    common = {"study": job.study, "scene": job.scene, "reference_hash": job.references[0],
+              "noise_hash": job.references[1], "versions": package_versions()}
 
     def rows_of(kind, configuration, variants, scores, baseline, ms, seed_ms, key):
         return [{**common, "kind": kind, "configuration": configuration,
                  "variants": json.dumps(variants, sort_keys=True), "metric": metric,
-                 "score": scores[metric], "noise_floor": floors[metric],
-                 "resolved": resolved(metric, scores[metric], floors[metric]),
+                 "score": scores[metric].score, "ci_low": scores[metric].low,
+                 "ci_high": scores[metric].high,
+                 "seed_scores": format_values(scores[metric].per_seed),
+                 "noise_floor": floors[metric].value,
+                 "noise_floor_ci_low": floors[metric].low,
+                 "noise_floor_ci_high": floors[metric].high,
+                 "noise_floor_exact": floors[metric].exact,
+                 "resolved": bool(is_resolved(
+                     metric, scores[metric].score, scores[metric].low, scores[metric].high,
+                     floors[metric].value, floors[metric].low, floors[metric].high)),
                  "higher_is_better": METRICS[metric].higher_is_better,
-                 "fall": improvement(baseline[metric], scores[metric],
+                 "fall": improvement(baseline[metric].score, scores[metric].score,
                                      METRICS[metric].higher_is_better),
                  "realtime_ms": ms, "ratio_to_seed": ms / seed_ms if seed_ms else float("nan"),
                  "realtime_hash": key} for metric in METRICS_SHOWN]
@@ -164,12 +179,12 @@ def budget_rows(job: BudgetJob, renders: dict[str, dict], cache_dir) -> list[dic
     for name, key in job.configurations:
         meta = read_json(directory[key] / "meta.json")
         final = load_buffers(directory[key], ("final",))
-        upgrade_scores[name] = compare(composite, final, reference, METRICS_SHOWN)
+        upgrade_scores[name] = scores_over_seeds(composite, final, references, METRICS_SHOWN)
         variants = {e: v for e, v in renders[key]["options"]["variants"].items() if v != SEED}
         rows += rows_of(UPGRADE, name, variants, upgrade_scores[name], upgrade_scores[SEED],
                         warm_ms(meta), seed_ms, key)
     realtime = load_buffers(directory[seed_key], BUFFERS)
-    oracle = {configuration: oracle_scores(realtime, noise, reference, names, job.water_colour,
+    oracle = {configuration: oracle_scores(realtime, references, names, job.water_colour,
                                            job.ior)
               for configuration, names in ORACLE_TERMS.items()}
     for configuration, scores in oracle.items():
@@ -178,12 +193,21 @@ def budget_rows(job: BudgetJob, renders: dict[str, dict], cache_dir) -> list[dic
     return rows
 
 
-def oracle_scores(realtime: dict, terms_from: dict, reference: dict, names, water_colour,
-                  ior: float):
-    """Composite scores of the seed with ``names`` terms from ``terms_from``."""
-    image = oracle_composite(realtime, terms_from, names, water_colour, ior=ior)
-    return compare(EFFECTS["composite"], {"final": image.astype(np.float32)}, reference,
-                   METRICS_SHOWN)
+def oracle_scores(realtime: dict, references: list[dict], names, water_colour, ior: float
+                  ) -> dict[str, SeedScore]:
+    """Composite scores of the seed with ``names`` terms from the reference: against seed k,
+    with the terms of seed k + 1 (cyclically), the mean and interval over k."""
+    per_seed = []
+    for k, reference in enumerate(references):
+        terms_from = references[(k + 1) % len(references)]
+        image = oracle_composite(realtime, terms_from, names, water_colour, ior=ior)
+        per_seed.append(compare(EFFECTS["composite"], {"final": image.astype(np.float32)},
+                                reference, METRICS_SHOWN))
+    out = {}
+    for metric in METRICS_SHOWN:
+        values = tuple(float(s[metric]) for s in per_seed)
+        out[metric] = SeedScore(values, *mean_interval(values))
+    return out
 
 
 def rows_path(out_dir, key: str) -> Path:
@@ -208,10 +232,12 @@ def collect(jobs, out_dir) -> pd.DataFrame | None:
         if has_rows(out_dir, job.key):
             rows.extend(read_json(rows_path(out_dir, job.key)))
     table = pd.DataFrame(rows, columns=list(COLUMNS))
-    for column in ("score", "noise_floor", "fall", "realtime_ms", "ratio_to_seed"):
+    for column in ("score", "ci_low", "ci_high", "noise_floor", "noise_floor_ci_low",
+                   "noise_floor_ci_high", "fall", "realtime_ms", "ratio_to_seed"):
         table[column] = table[column].astype("float64")
-    for column in ("resolved", "higher_is_better"):
-        table[column] = table[column].astype("bool")
+    for column in ("resolved", "higher_is_better", "noise_floor_exact"):
+        table[column] = as_flags(table[column])
+    table["seed_scores"] = as_text(table["seed_scores"])
     write_table(out_dir, "budget", table)
     return table
 

@@ -3,13 +3,13 @@
 For every scene and every *point* (the baseline, then each value of each sweep, one parameter
 at a time) the plan holds one real-time render per variant set (all ``seed``, plus one per
 non-seed variant of an effect, which changes only that effect, plus one per preset the study
-names, ``variant = "preset:<name>"`` on every effect) and two reference renders
-(the study's two seeds). With ``tuned`` (``experiments.study.tuning.study_tunings``), each
-tuned effect's baseline also gets a ``seed_tuned`` evaluation: the all-seed render with that
+names, ``variant = "preset:<name>"`` on every effect) and one reference render per reference
+seed of the study. With ``tuned`` (``experiments.study.tuning.study_tunings``), each tuned
+effect's baseline also gets a ``seed_tuned`` evaluation: the all-seed render with that
 effect's knobs at their tuned values. Each evaluation compares one effect of one real-time
-render with the first reference seed, and the second seed with the first (the noise
-floor). Renders shared between evaluations (e.g. the reference when only ``realtime.*``
-knobs are swept) appear once.
+render with every reference seed, and the seeds with each other (the noise floor). Renders
+shared between evaluations (e.g. the reference when only ``realtime.*`` knobs are swept)
+appear once.
 
 Example::
 
@@ -22,8 +22,8 @@ from __future__ import annotations
 import json
 from dataclasses import dataclass
 
+from experiments.measure import debiased, flags, metrics, seed_scores, seed_statistics
 from experiments.measure import effects as effect_definitions
-from experiments.measure import metrics
 from experiments.runs.cache import content_key, modules_version, render_spec
 from experiments.study.budget import budget_job
 from experiments.study.knobs import overrides_of
@@ -46,9 +46,12 @@ class Evaluation:
     value: str
     metrics: tuple[str, ...]
     realtime: str  # render keys
-    reference: str
-    noise: str
+    references: tuple[str, ...]  # one per reference seed, in the study's order
     key: str
+
+    @property
+    def renders(self) -> tuple[str, ...]:
+        return (self.realtime, *self.references)
 
 
 @dataclass(frozen=True)
@@ -118,7 +121,7 @@ def make_plan(study: Study, known_variants: dict[str, list[str]],
                     key = content_key([study.name, label, effect, variant, parameter, value,
                                        rt, refs, metrics, metrics_code])
                     evaluations.append(Evaluation(study.name, label, effect, variant, parameter,
-                                                  value, metrics, rt, refs[0], refs[1], key))
+                                                  value, metrics, rt, tuple(refs), key))
                 if effect in tuned_here:
                     evaluations.append(tuned_evaluation(study, label, effect, scene, size,
                                                         tuned_here[effect], seed_variants,
@@ -142,7 +145,7 @@ def tuned_evaluation(study, label, effect, scene, size, knobs, seed_variants, re
     key = content_key([study.name, label, effect, TUNED_VARIANT, BASELINE, "", rt, refs,
                        metrics, metrics_code])
     return Evaluation(study.name, label, effect, TUNED_VARIANT, BASELINE, "", metrics, rt,
-                      refs[0], refs[1], key)
+                      tuple(refs), key)
 
 
 def configuration(variant: str, effect: str, seed_variants: dict[str, str]) -> dict[str, str]:
@@ -156,4 +159,5 @@ def configuration(variant: str, effect: str, seed_variants: dict[str, str]) -> d
 
 def code_version_of_metrics() -> str:
     """Hash of the comparison code, so that a changed metric recomputes its rows."""
-    return modules_version(metrics, effect_definitions)
+    return modules_version(metrics, effect_definitions, seed_scores, seed_statistics, debiased,
+                           flags)

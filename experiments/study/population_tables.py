@@ -125,8 +125,10 @@ def summary_row(rows: pd.DataFrame, seed_rows: pd.DataFrame | None) -> dict:
             differences = paired_differences(both.score, both.score_seed)
             (paired["diff_median"], paired["diff_ci_low"],
              paired["diff_ci_high"]) = paired_difference_ci(both.score, both.score_seed)
+            per_seed = ((both.seed_scores, both.seed_scores_seed) if "seed_scores" in both
+                        else (None, None))
             outcome = better_worse_neither(first.metric, both.score, both.score_seed,
-                                           both.noise_floor, both.noise_floor_seed)
+                                           both.noise_floor, both.noise_floor_seed, *per_seed)
             for name, flags in zip(("better", "worse", "neither"), outcome):
                 paired[name] = float(np.mean(flags))
             paired["p_value"] = wilcoxon_p(differences)
@@ -136,7 +138,8 @@ def summary_row(rows: pd.DataFrame, seed_rows: pd.DataFrame | None) -> dict:
 def summary_table(population: pd.DataFrame) -> pd.DataFrame:
     """One ``SUMMARY_COLUMNS`` row per effect x variant x metric, in the table's order."""
     rows = []
-    columns = ["scene", "score", "noise_floor"]
+    columns = ["scene", "score", "noise_floor"] + (["seed_scores"] if "seed_scores" in population
+                                                    else [])
     seeds = {key: group[columns] for key, group in population[population.variant == SEED]
              .groupby(["effect", "metric"], sort=False)}
     no_seed = population.iloc[0:0][columns]

@@ -1,14 +1,19 @@
 """Results in long format: one row per (scene, effect, variant, sweep point, metric).
 
-Columns: study, scene, effect, variant, parameter, value, metric, score, noise_floor, resolved,
-worse_than_seed, higher_is_better, realtime_ms, realtime_cold_ms, reference_s, realtime_hash,
-reference_hash, noise_hash, versions (JSON of package versions). ``parameter`` is "" (and ``value``
+Columns: study, scene, effect, variant, parameter, value, metric; score, ci_low, ci_high,
+seed_scores, seeds; noise_floor, noise_floor_ci_low, noise_floor_ci_high, noise_floor_exact;
+debiased_score, debiased_ci_low, debiased_ci_high; resolved, worse_than_seed,
+higher_is_better; realtime_ms, realtime_cold_ms, reference_s; realtime_hash, reference_hash
+(seed 0's), noise_hash (the second seed's), reference_hashes (every seed's); versions (JSON of
+package versions). The statistical columns over the K reference seeds are those of
+``experiments.study.evaluation_rows``; ``resolved`` and ``worse_than_seed`` follow the one rule
+of ``experiments.measure.flags``. ``parameter`` is "" (and ``value``
 "") on baseline rows; ``value`` is a string (numbers as JSON) so that sweeps over strings
 (``realtime.shadow_culling``) fit. ``realtime_ms`` is the real-time render's median warm frame time
 and ``realtime_cold_ms`` its first frame with pipeline construction and shader compilation
 (``realtime.render``). ``worse_than_seed`` (``experiments.measure.flags``) is computed over the
 whole table when it is written: a non-seed variant whose error exceeds the seed's at the same
-scene, effect, metric and sweep point by more than the noise floor.
+scene, effect, metric and sweep point, by the paired test over the seeds.
 
 Rows of each evaluation are written to ``OUT/rows/<key>.json`` atomically as soon as they are
 computed, so an interrupted run keeps them; ``results.parquet`` and ``results.csv`` are then
@@ -34,9 +39,14 @@ from scene.errors import UserError
 from scene.files import atomic_write, read_json, write_json
 
 COLUMNS = ("study", "scene", "effect", "variant", "parameter", "value", "metric", "score",
-           "noise_floor", "resolved", "worse_than_seed", "higher_is_better", "realtime_ms",
+           "ci_low", "ci_high", "seed_scores", "seeds", "noise_floor", "noise_floor_ci_low",
+           "noise_floor_ci_high", "noise_floor_exact", "debiased_score", "debiased_ci_low",
+           "debiased_ci_high", "resolved", "worse_than_seed", "higher_is_better", "realtime_ms",
            "realtime_cold_ms", "reference_s", "realtime_hash", "reference_hash", "noise_hash",
-           "versions")
+           "reference_hashes", "versions")
+FLOAT_COLUMNS = ("score", "ci_low", "ci_high", "noise_floor", "noise_floor_ci_low",
+                 "noise_floor_ci_high", "debiased_score", "debiased_ci_low", "debiased_ci_high",
+                 "realtime_ms", "realtime_cold_ms", "reference_s")
 _PACKAGES = ("waterbench", "numpy", "mitsuba", "drjit", "moderngl", "scikit-image",
              "flip-evaluator", "colour-science", "OpenEXR")
 
@@ -81,13 +91,26 @@ def write_table(out_dir, name: str, table: pd.DataFrame) -> list[Path]:
     return [parquet, csv]
 
 
+def as_flags(column: pd.Series) -> pd.Series:
+    """A column of booleans, with ``False`` where a row has none."""
+    return column.astype("boolean").fillna(False).astype(bool)
+
+
+def as_text(column: pd.Series) -> pd.Series:
+    """A column of strings, with ``""`` where a row has none."""
+    return column.astype(object).where(column.notna(), "").astype(str)
+
+
 def write_results(out_dir, rows: list[dict]) -> pd.DataFrame:
     """Write ``results.parquet`` and ``results.csv`` (each atomically); returns the table."""
     table = pd.DataFrame(rows, columns=list(COLUMNS))
-    for column in ("score", "noise_floor", "realtime_ms", "realtime_cold_ms", "reference_s"):
+    for column in FLOAT_COLUMNS:
         table[column] = table[column].astype("float64")
-    for column in ("resolved", "higher_is_better"):
-        table[column] = table[column].astype("bool")
+    for column in ("resolved", "higher_is_better", "noise_floor_exact"):
+        table[column] = as_flags(table[column])
+    table["seeds"] = table["seeds"].fillna(0).astype("int64")
+    table["seed_scores"] = as_text(table["seed_scores"])
+    table["reference_hashes"] = as_text(table["reference_hashes"])
     table["worse_than_seed"] = worse_than_seed(table)
     write_table(out_dir, "results", table)
     return table
@@ -109,8 +132,13 @@ def read_results(out_dir) -> pd.DataFrame:
                         "table)")
     table["parameter"] = table["parameter"].fillna("")
     table["value"] = table["value"].fillna("")
-    if "realtime_cold_ms" not in table:  # results written before the column existed
-        table["realtime_cold_ms"] = float("nan")
+    for column in FLOAT_COLUMNS:  # results written before the column existed
+        if column not in table:
+            table[column] = float("nan")
+    for column, empty in (("seed_scores", ""), ("reference_hashes", ""), ("seeds", 0),
+                          ("noise_floor_exact", False)):
+        if column not in table:
+            table[column] = empty
     if "worse_than_seed" not in table:
         table["worse_than_seed"] = worse_than_seed(table)
     return table

@@ -45,15 +45,14 @@ from pathlib import Path
 import pandas as pd
 
 import realtime
-from experiments.measure.effects import EFFECTS, compare_dirs
-from experiments.measure.metrics import METRICS, resolved
 from experiments.runs import failures
-from experiments.runs.cache import clean_partials, is_cached, read_meta, render_dir
+from experiments.runs.cache import clean_partials, is_cached
 from experiments.runs.executors import run_renders
 from experiments.runs.lock import StudyLock
 from experiments.runs.progress import StudyProgress
 from experiments.study import budget, results
-from experiments.study.plan import Evaluation, Plan, make_plan
+from experiments.study.evaluation_rows import evaluate
+from experiments.study.plan import Plan, make_plan
 from experiments.study.population_files import population_dir, write_population_files
 from experiments.study.study_file import Study
 from experiments.study.tuning import study_tunings, write_tuning_summary
@@ -120,7 +119,7 @@ def _run_study(study: Study, out_dir, *, executor, workers, scheduler, cache_dir
     todo, budget_todo, needed = renders_needed(plan, out_dir, cache_dir)
     budgets_missing = len(budget_todo)
     all_budgets = list(budget_todo)
-    cached = len(({k for e in plan.evaluations for k in (e.reference, e.noise, e.realtime)}
+    cached = len(({k for e in plan.evaluations for k in e.renders}
                   | {k for job in plan.budgets for k in job.renders}) - set(needed))
     for key in needed:  # refuse what would not fit before rendering anything
         if plan.renders[key]["renderer"] == "realtime":
@@ -136,7 +135,7 @@ def _run_study(study: Study, out_dir, *, executor, workers, scheduler, cache_dir
         def evaluate_ready():
             nonlocal evaluated
             for evaluation in [e for e in waiting
-                               if {e.realtime, e.reference, e.noise} <= ready]:
+                               if set(e.renders) <= ready]:
                 progress.start(f"comparing {evaluation.scene} {evaluation.effect}")
                 rows = evaluate(plan, evaluation, cache_dir)
                 results.save_rows(out_dir, evaluation.key, rows)
@@ -160,7 +159,7 @@ def _run_study(study: Study, out_dir, *, executor, workers, scheduler, cache_dir
         def on_failed(key, error):
             nonlocal failed, skipped, skipped_budgets
             # everything of this run that needs it, also what another failure skipped already
-            blocked = [e for e in todo if key in (e.realtime, e.reference, e.noise)]
+            blocked = [e for e in todo if key in e.renders]
             blocked_budgets = [b for b in all_budgets if key in b.renders]
             scene = next(x.scene for x in blocked + blocked_budgets)
             records[key] = failures.record_failure(out_dir, plan.renders[key], error, scene,
@@ -218,7 +217,7 @@ def renders_needed(plan: Plan, out_dir, cache_dir):
     budget_todo = [b for b in plan.budgets if not budget.has_rows(out_dir, b.key)]
     needed = []
     for evaluation in todo:
-        for key in (evaluation.reference, evaluation.noise, evaluation.realtime):
+        for key in evaluation.renders:
             if key not in needed and not is_cached(cache_dir, plan.renders[key]):
                 needed.append(key)
     for key in [k for job in budget_todo for k in job.renders]:
@@ -234,43 +233,3 @@ def collect(plan: Plan, out_dir) -> pd.DataFrame:
         if results.has_rows(out_dir, evaluation.key):
             rows.extend(results.load_rows(out_dir, evaluation.key))
     return results.write_results(out_dir, rows)
-
-
-def realtime_ms(meta: dict, key: str) -> float:
-    """``warm_ms`` or ``cold_ms`` of a real-time render's meta (NaN when it has neither; a
-    render directory without ``warm_ms`` falls back on its ``total_ms``)."""
-    value = meta.get(key, meta.get("total_ms") if key == "warm_ms" else None)
-    return float("nan") if value is None else float(value)
-
-
-def evaluate(plan: Plan, evaluation: Evaluation, cache_dir) -> list[dict]:
-    """The rows of one evaluation: each metric against reference seed 0, and the same metric
-    between the two reference seeds (the noise floor); ``realtime_ms`` is the real-time
-    render's median warm frame, ``realtime_cold_ms`` its cold first frame."""
-    effect = EFFECTS[evaluation.effect]
-    rt_spec = plan.renders[evaluation.realtime]
-    ref_spec = plan.renders[evaluation.reference]
-    noise_spec = plan.renders[evaluation.noise]
-    reference_dir = render_dir(cache_dir, ref_spec)
-    scores = compare_dirs(effect, render_dir(cache_dir, rt_spec), reference_dir,
-                          evaluation.metrics)
-    floors = compare_dirs(effect, render_dir(cache_dir, noise_spec), reference_dir,
-                          evaluation.metrics)
-    rt_meta = read_meta(cache_dir, rt_spec)
-    ref_meta = read_meta(cache_dir, ref_spec)
-    rows = []
-    for metric in evaluation.metrics:
-        rows.append({
-            "study": evaluation.study, "scene": evaluation.scene, "effect": evaluation.effect,
-            "variant": evaluation.variant, "parameter": evaluation.parameter,
-            "value": evaluation.value, "metric": metric, "score": scores[metric],
-            "noise_floor": floors[metric],
-            "resolved": resolved(metric, scores[metric], floors[metric]),
-            "higher_is_better": METRICS[metric].higher_is_better,
-            "realtime_ms": realtime_ms(rt_meta, "warm_ms"),
-            "realtime_cold_ms": realtime_ms(rt_meta, "cold_ms"),
-            "reference_s": float(ref_meta.get("total_ms", float("nan"))) / 1000.0,
-            "realtime_hash": evaluation.realtime, "reference_hash": evaluation.reference,
-            "noise_hash": evaluation.noise, "versions": results.package_versions(),
-        })
-    return rows

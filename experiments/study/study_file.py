@@ -9,7 +9,8 @@ file and the dotted key, which the command line prints as one line with exit sta
     effects = ["caustics", "shadows"] # default: every effect
     size = [96, 96]                   # image width, height (pixels); default: each scene's own
     quality = "preview"               # reference quality: preview | standard | paper
-    seeds = [0, 1]                    # reference seeds: the reference, and its noise-floor twin
+    seeds = [0, 1, 2, 3]              # K >= 2 reference seeds (default [0, 1]): scores, floors
+                                      # and their intervals over all K
     geometry = "auto"                 # real-time water geometry: auto | tessellation | grid
     metrics = ["ssim", "mae"]         # optional filter on each effect's metrics
     overrides = { "realtime.shadow_map_size" = 1024 }   # dotted scene keys, every scene
@@ -95,7 +96,7 @@ class Study:
     sweeps: tuple[Sweep, ...]
     size: tuple[int, int] | None
     quality: str
-    seeds: tuple[int, int]
+    seeds: tuple[int, ...]  # K >= 2 reference seeds: every score and floor over all of them
     geometry: str
     metrics: dict[str, tuple[str, ...]]  # effect -> metrics computed
     budget: bool = False  # compute the error budget (experiments.study.budget)
@@ -178,10 +179,10 @@ def study_from_dict(data: dict, source: str = "<study>", base_dir: Path | None =
     if geometry not in GEOMETRIES:
         fail("geometry", f"must be one of {', '.join(GEOMETRIES)}")
     seeds = data.get("seeds", [0, 1])
-    if (not isinstance(seeds, list) or len(seeds) != 2 or seeds[0] == seeds[1]
-            or not all(isinstance(s, int) and not isinstance(s, bool) and s >= 0
+    if (not isinstance(seeds, list) or len(seeds) < 2 or len(set(seeds)) != len(seeds)
+            or not all(isinstance(s, int) and not isinstance(s, bool) and 0 <= s < 2**31
                        for s in seeds)):
-        fail("seeds", "expected two different non-negative integers")
+        fail("seeds", "expected a list of two or more different non-negative integers")
     variants = _variants(data.get("variants", {}), effects, known_variants, fail)
     metrics = _metrics(data.get("metrics"), effects, fail)
     budget = typed(data.get("budget", False), bool, "budget", fail)
@@ -190,7 +191,7 @@ def study_from_dict(data: dict, source: str = "<study>", base_dir: Path | None =
     sweeps = tuple(parse_sweep(s, i, scenes, effects, overrides, source, fail)
                    for i, s in enumerate(typed(data.get("sweeps", []), list, "sweeps", fail)))
     return Study(name, description, source, scenes, tuple(effects), variants, sweeps, size,
-                 quality, (seeds[0], seeds[1]), geometry, metrics, budget, presets, tune,
+                 quality, tuple(seeds), geometry, metrics, budget, presets, tune,
                  tune_on, tune_evaluations, population)
 
 

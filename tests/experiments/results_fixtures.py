@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import pandas as pd
 
-from experiments.measure.flags import worse_than_seed
-from experiments.measure.metrics import METRICS, resolved
+from experiments.measure.flags import resolved, worse_than_seed
+from experiments.measure.metrics import METRICS
 from experiments.study.results import COLUMNS
 
 

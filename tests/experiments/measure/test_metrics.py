@@ -7,6 +7,7 @@ import pandas as pd
 import pytest
 from skimage.metrics import structural_similarity
 
+from experiments.measure import flags
 from experiments.measure import metrics as m
 from scene.images import tonemap
 
@@ -124,12 +125,12 @@ def test_bad_inputs_raise():
 
 
 def test_resolved_uses_the_direction_of_each_metric():
-    assert m.resolved("mae", 0.1, 0.01)
-    assert not m.resolved("mae", 0.005, 0.01)
-    assert m.resolved("ssim", 0.8, 0.99)
-    assert not m.resolved("ssim", 0.995, 0.99)
-    assert m.resolved("psnr", 30.0, math.inf)
-    assert not m.resolved("mae", math.nan, 0.01)
+    assert flags.resolved("mae", 0.1, 0.01)
+    assert not flags.resolved("mae", 0.005, 0.01)
+    assert flags.resolved("ssim", 0.8, 0.99)
+    assert not flags.resolved("ssim", 0.995, 0.99)
+    assert flags.resolved("psnr", 30.0, math.inf)
+    assert not flags.resolved("mae", math.nan, 0.01)
 
 
 def test_scoring_ciede2000_leaves_csv_numbers_at_full_precision(tmp_path):

@@ -43,7 +43,7 @@ def test_the_plan_shares_single_effect_renders_with_the_variant_renders():
     assert configurations["seed"] == rendered[("composite", "seed")]
     if "fresnel" in BEST:
         assert configurations[f"fresnel={BEST['fresnel']}"] == rendered[("fresnel", "exact")]
-    assert job.reference == plan.evaluations[0].reference
+    assert job.references == plan.evaluations[0].references
     assert set(job.renders) <= set(plan.renders)
     spec = plan.renders[configurations["best"]]
     assert spec["options"]["variants"] == {e: PRESETS["best"][e] for e in KNOWN}

@@ -30,7 +30,7 @@ def _study(count=8, seed=0, design="sobol", ranges=None, **extra):
 
 
 def _render_keys(study, label):
-    return sorted((e.effect, e.variant, e.realtime, e.reference, e.noise)
+    return sorted((e.effect, e.variant, e.realtime, e.references)
                   for e in make_plan(study, VARIANTS).evaluations if e.scene == label)
 
 

@@ -56,10 +56,14 @@ def test_run_from_cache_writes_known_rows_and_reuses_them(study_out):
     assert len(csv) == expected_rows
     fresnel = table[(table.effect == "fresnel") & (table.parameter == "")]
     first = next(e for e in plan.evaluations if e.effect == "fresnel")
-    direct = compare_dirs(EFFECTS["fresnel"], render_dir(out / "renders", plan.renders[
-        first.realtime]), render_dir(out / "renders", plan.renders[first.reference]))
-    for row in fresnel.itertuples():
-        assert row.score == pytest.approx(direct[row.metric])
+    direct = [compare_dirs(EFFECTS["fresnel"], render_dir(out / "renders", plan.renders[
+        first.realtime]), render_dir(out / "renders", plan.renders[key]))
+        for key in first.references]
+    for row in fresnel.itertuples():  # the mean over the seeds, each one kept
+        per_seed = [d[row.metric] for d in direct]
+        assert row.score == pytest.approx(sum(per_seed) / len(per_seed))
+        assert [float(v) for v in row.seed_scores.split()] == pytest.approx(per_seed)
+        assert row.seeds == 2
     composite = table[table.effect == "composite"].set_index("metric")
     assert composite.loc["ssim", "score"] < composite.loc["ssim", "noise_floor"] < 1.0
     assert composite["resolved"].all()
@@ -124,6 +128,7 @@ def test_identical_reference_buffers_give_a_zero_noise_floor(study_out):
     # both reference seeds have the same position buffer: a zero noise floor
     geometry = table[(table.effect == "geometry") & (table.metric == "normal_error")]
     assert (geometry.noise_floor == 0.0).all()
+    assert geometry.noise_floor_exact.all()  # said as exact, not as noise
     assert not any(math.isnan(s) for s in table.score)
 
 
