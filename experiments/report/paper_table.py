@@ -1,17 +1,18 @@
 """The paper table: one row per scene and configuration, one column per effect.
 
-A *configuration* is the all-``seed`` pipeline (the report's techniques) or one non-seed
-variant (which the study evaluates on its own effect, every other effect at ``seed``; a variant
-name shared by several effects, such as a preset, fills each of their columns). Each effect's
-column holds one metric, the effect's primary one (``EFFECTS[e].primary_metric``: position
-error for geometry, SSIM for the images, MAE for the scalar maps, shadows included; the first
-metric the study computed where it skipped that one). Each cell holds the score at the scene's
-own settings, marked ``*`` where it is within the noise floor and ``\u2020`` where a variant is
-worse than the seed beyond it (``experiments.measure.flags``), and the noise floor (the same metric
-between the two reference seeds) in parentheses: after the score in Markdown, on a second line
-in LaTeX. ``-`` marks a configuration the study did not measure for that effect and ``failed``
-one whose render failed (``experiments.runs.failures``). The caption names each column's metric and
-its direction (lower or higher is better).
+A *configuration* is the all-``seed`` pipeline (the report's techniques) or one non-seed variant
+(which the study evaluates on its own effect, every other effect at ``seed``; a variant name
+shared by several effects, such as a preset, fills each of their columns). Each effect's column
+holds one metric, the effect's primary one (``EFFECTS[e].primary_metric``: position error for
+geometry, SSIM for the images, MAE for the scalar maps, shadows included; the first metric the
+study computed where it skipped that one). Each cell holds the score at the scene's own settings
+(the mean over the reference seeds, +/- the half-width of its 95% interval), marked ``*`` where
+it is not resolved and ``\u2020`` where a variant is worse than the seed (the one rule of
+``experiments.measure.flags``), and the noise floor (the same metric between pairs of reference
+seeds, with its interval, or ``exact`` for an analytic term) in parentheses: after the score in
+Markdown, on a second line in LaTeX. ``-`` marks a configuration the study did not measure for
+that effect and ``failed`` one whose render failed (``experiments.runs.failures``). The caption
+names each column's metric and its direction (lower or higher is better).
 
 Example::
 
@@ -28,8 +29,9 @@ from experiments.measure.metrics import METRICS
 from experiments.report.tables import (
     UNRESOLVED_MARK,
     WORSE_MARK,
-    format_number,
+    format_floor,
     format_score,
+    interval_columns,
     latex_cell,
     metric_label,
     with_missing,
@@ -65,7 +67,7 @@ def paper_cells(results: pd.DataFrame, missing: pd.DataFrame | None = None) -> p
     """The baseline rows of each column's metric, with the configuration they belong to:
     columns scene, configuration, effect, metric, score, noise_floor, resolved, worse,
     failed (``missing``: the cells a failed render left out, ``with_missing``)."""
-    results = with_missing(results, missing)
+    results = interval_columns(with_missing(results, missing))
     metrics = column_metrics(results)
     rows = results[(results.parameter == "")
                    & (results.metric == results.effect.map(metrics))].copy()
@@ -78,8 +80,9 @@ def paper_cells(results: pd.DataFrame, missing: pd.DataFrame | None = None) -> p
     rows["_is_variant"] = rows.variant != "seed"
     rows["_effect"] = rows.variant.map(first_effect).fillna(-1)
     rows = rows.sort_values(["scene", "_is_variant", "_effect", "variant"], kind="stable")
-    return rows[["scene", "configuration", "effect", "metric", "score", "noise_floor",
-                 "resolved", "worse", "failed"]].reset_index(drop=True)
+    return rows[["scene", "configuration", "effect", "metric", "score", "ci_low", "ci_high",
+                 "noise_floor", "noise_floor_ci_low", "noise_floor_ci_high",
+                 "noise_floor_exact", "resolved", "worse", "failed"]].reset_index(drop=True)
 
 
 def _grid(cells: pd.DataFrame, cell) -> tuple[list[str], list[list[str]]]:
@@ -109,18 +112,29 @@ def caption(cells: pd.DataFrame, latex: bool = False) -> str:
         for effect in EFFECTS if effect in metrics)
     star, dagger = ("$^*$", r"$^\dagger$") if latex else (UNRESOLVED_MARK, WORSE_MARK)
     arrows = ((r"$\downarrow$", r"$\uparrow$") if latex else ("\u2193", "\u2191"))
+    pm = r"$\pm$" if latex else "\u00b1"
     return (f"Error of each optical effect against the physically based reference, at each "
             f"scene's own settings. Columns ({arrows[0]} lower is better, {arrows[1]} higher "
             f"is better): {columns}. Rows: the report's techniques (seed) and each improved "
-            f"variant, which changes only its own effect. Each cell: the score and, in "
-            f"parentheses, the noise floor (the same metric between two reference seeds). "
-            f"{star}: within the noise floor; {dagger}: worse than the seed by more than the "
-            f"noise floor; {NOT_MEASURED}: not measured."
+            f"variant, which changes only its own effect. Each cell: the score (the mean over "
+            f"the reference seeds) and, in parentheses, the noise floor (the same metric "
+            f"between two reference seeds, the mean over every pair), each {pm} the half-width "
+            f"of its 95% interval over the seeds (Student's t for the score, the jackknife "
+            f"over seeds for the floor; none where two seeds give no interval); exact: a "
+            f"reference term every seed gives alike, so its floor is not noise. {star}: the "
+            f"score's interval does not lie beyond the floor's (not resolved); {dagger}: worse "
+            f"than the seed, the interval of the per-seed paired difference lying above 0; "
+            f"{NOT_MEASURED}: not measured."
             + (f" {FAILED_NOTE}" if _any_failed(cells) else ""))
 
 
 def _any_failed(cells: pd.DataFrame) -> bool:
     return "failed" in cells and bool(cells.failed.any())
+
+
+def _floor(r) -> str:
+    return format_floor(r.noise_floor, r.noise_floor_ci_low, r.noise_floor_ci_high,
+                        bool(r.noise_floor_exact))
 
 
 def _failed(r) -> bool:
@@ -131,8 +145,8 @@ def to_paper_markdown(cells: pd.DataFrame) -> str:
     def cell(r):
         if _failed(r):
             return FAILED_MARK
-        text = format_score(r.score, r.resolved, r.worse)
-        return text if text == "n/a" else f"{text} ({format_number(r.noise_floor)})"
+        text = format_score(r.score, r.resolved, r.worse, False, r.ci_low, r.ci_high)
+        return text if text == "n/a" else f"{text} ({_floor(r)})"
 
     effects, rows = _grid(cells, cell)
     metrics = dict(zip(cells.effect, cells.metric))
@@ -147,11 +161,12 @@ def to_paper_markdown(cells: pd.DataFrame) -> str:
 
 def to_paper_latex(cells: pd.DataFrame, label: str = "tab:waterbench") -> str:
     def cell(r):
-        text = latex_cell(format_score(r.score, r.resolved, r.worse, _failed(r)))
+        text = latex_cell(format_score(r.score, r.resolved, r.worse, _failed(r), r.ci_low,
+                                       r.ci_high))
         if text in ("n/a", FAILED_MARK):
             return text
         return (f"\\makecell{{{text}\\\\ {{\\scriptsize "
-                f"({latex_cell(format_number(r.noise_floor))})}}}}")
+                f"({latex_cell(_floor(r))})}}}}")
 
     effects, rows = _grid(cells, cell)
     metrics = dict(zip(cells.effect, cells.metric))

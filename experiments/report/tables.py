@@ -28,8 +28,14 @@ from experiments.study.tuning import tuning_note
 UNRESOLVED_MARK = "*"
 WORSE_MARK = flags.WORSE_MARK
 TUNED_VARIANT = "seed_tuned"  # experiments.study.tuning: the seed at its tuned knobs
-NOTE = (f"Scores at each scene's own settings; {UNRESOLVED_MARK} marks a score within the "
-        f"reference's seed-to-seed noise floor; {flags.NOTE}")
+INTERVAL_NOTE = ("+/- gives the half-width of the 95% interval over the reference seeds (Student's "
+                 "t for a score, the mean over the seeds; the jackknife over seeds for a noise "
+                 "floor, the mean over pairs of seeds); exact: a reference term every seed "
+                 "gives alike (analytic), so its floor is not noise.")
+NOTE = (f"Scores at each scene's own settings; {UNRESOLVED_MARK} marks a score whose interval "
+        f"does not lie beyond the noise floor's; {flags.NOTE} {INTERVAL_NOTE}")
+PLUS_MINUS = "\u00b1"
+EXACT = "exact"
 
 
 _METRIC_NAMES = {"mae": "MAE", "rmse": "RMSE", "ssim": "SSIM", "psnr": "PSNR", "flip": "FLIP",
@@ -54,16 +60,45 @@ def format_number(value: float) -> str:
     return f"{value:.4f}" if abs(value) < 1 else f"{value:.3f}"
 
 
+def format_interval(value: float, low: float = math.nan, high: float = math.nan) -> str:
+    """``value +/- half-width`` of its interval (two significant digits), or the value alone
+    where the interval is undefined or of width 0."""
+    text = format_number(value)
+    if math.isnan(value) or math.isinf(value) or math.isnan(low) or math.isnan(high):
+        return text
+    half = max(value - low, high - value)
+    if not math.isfinite(half) or half <= 0.0:
+        return text
+    return f"{text} {PLUS_MINUS} {half:.2g}"
+
+
+def format_floor(value: float, low: float = math.nan, high: float = math.nan,
+                 exact: bool = False) -> str:
+    """A noise floor with its interval, or ``exact`` for an analytic reference term."""
+    return EXACT if exact and not math.isnan(value) else format_interval(value, low, high)
+
+
 def format_score(score: float, is_resolved: bool, worse: bool = False,
-                 failed: bool = False) -> str:
-    """The score, then ``*`` if it is not resolved and the dagger if worse than the seed;
-    ``failed`` where a render the score needs failed."""
+                 failed: bool = False, low: float = math.nan, high: float = math.nan) -> str:
+    """The score (with its interval where given), then ``*`` if it is not resolved and the
+    dagger if worse than the seed; ``failed`` where a render the score needs failed."""
     if failed:
         return FAILED_MARK
     if math.isnan(score):
         return "n/a"
-    return (format_number(score) + ("" if is_resolved else UNRESOLVED_MARK)
+    return (format_interval(score, low, high) + ("" if is_resolved else UNRESOLVED_MARK)
             + (WORSE_MARK if worse else ""))
+
+
+def interval_columns(rows: pd.DataFrame) -> pd.DataFrame:
+    """``rows`` with the interval columns a table shows, NaN (or False) where it has none."""
+    defaults = {"ci_low": math.nan, "ci_high": math.nan, "noise_floor_ci_low": math.nan,
+                "noise_floor_ci_high": math.nan, "noise_floor_exact": False}
+    extra = {c: v for c, v in defaults.items() if c not in rows}
+    rows = rows.assign(**extra) if extra else rows.copy()
+    for column, default in defaults.items():
+        rows[column] = rows[column].astype(object).where(rows[column].notna(), default)
+    return rows
 
 
 def worse_flags(rows: pd.DataFrame) -> pd.Series:
@@ -98,11 +133,12 @@ def summary_table(results: pd.DataFrame, tuning: list[dict] | None = None,
     """``tuning`` (``OUT/tuning.json``) adds to the note where the ``seed_tuned`` knobs were
     fitted (``table.attrs["note"]``, which ``to_markdown`` and ``to_latex`` print);
     ``missing`` (``experiments.runs.failures.missing_cells``) adds the ``failed`` cells."""
-    rows = with_missing(results, missing)
+    rows = interval_columns(with_missing(results, missing))
     rows = rows[rows.parameter == ""]
     metric_order = [m for m in METRICS if m in set(rows.metric)]
-    cells = rows.assign(cell=[format_score(s, r, w, f) for s, r, w, f in zip(
-        rows.score, rows.resolved, rows.worse_than_seed.astype(bool), rows.failed)])
+    cells = rows.assign(cell=[format_score(s, r, w, f, lo, hi) for s, r, w, f, lo, hi in zip(
+        rows.score, rows.resolved, rows.worse_than_seed.astype(bool), rows.failed,
+        rows.ci_low.astype(float), rows.ci_high.astype(float))])
     if cells.empty:
         return pd.DataFrame(columns=["scene", "effect", "variant"])
     table = cells.pivot_table(index=["scene", "effect", "variant"], columns="metric",
@@ -136,7 +172,7 @@ def to_markdown(table: pd.DataFrame) -> str:
 def latex_cell(value) -> str:
     """A table cell in LaTeX: underscores escaped, the marks as superscripts."""
     return (str(value).replace("_", r"\_").replace(UNRESOLVED_MARK, r"$^*$")
-            .replace(WORSE_MARK, r"$^\dagger$"))
+            .replace(WORSE_MARK, r"$^\dagger$").replace(PLUS_MINUS, r"$\pm$"))
 
 
 def to_latex(table: pd.DataFrame) -> str:

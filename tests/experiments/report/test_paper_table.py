@@ -57,7 +57,8 @@ def test_caption_names_each_metric_and_direction():
     text = caption(paper_cells(baseline_table()))
     for part in ("geometry: position error (m) \u2193", "fresnel: MAE \u2193",
                  "shadows: MAE \u2193", "composite: SSIM \u2191", "noise floor",
-                 "*: within the noise floor", "\u2020: worse than the seed"):
+                 "*: the score's interval does not lie beyond the floor's",
+                 "\u2020: worse than the seed"):
         assert part in text
 
 
