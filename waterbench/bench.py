@@ -18,6 +18,7 @@ import typer
 
 import reference
 from experiments.measure.metrics import ssim_image
+from experiments.measure.seed_statistics import pair_mean_interval, seed_pairs
 from experiments.study.runner import known_variants
 from experiments.study.study_file import load_study
 from realtime.bench import format_interleaved, format_rows, interleaved_totals, run_bench
@@ -67,7 +68,8 @@ def bench_reference_command(
     quality: str = typer.Option("preview", "--quality", help="quality of the timed render"),
     seeds: int = typer.Option(1, "--seeds", min=1,
                               help="renders with seeds 0..N-1; with 2 or more, the "
-                                   "seed-to-seed SSIM and mean radiance of seeds 0 and 1"),
+                                   "seed-to-seed SSIM and mean radiance of seeds 0 and 1; "
+                                   "with 3 or more, the SSIM's mean over all pairs too"),
 ) -> None:
     """Print light-tracer photon paths/s and the per-stage times of one render."""
     from reference.bench import photon_throughput  # heavy: scipy and Mitsuba's scene building
@@ -89,6 +91,8 @@ def bench_reference_command(
                        f"({meta['size'][0]}x{meta['size'][1]} {quality})")
         if seeds >= 2:
             typer.echo(seed_to_seed_line(Path(tmp) / "seed0", Path(tmp) / "seed1"))
+        if seeds >= 3:
+            typer.echo(pair_mean_line([Path(tmp) / f"seed{seed}" for seed in range(seeds)]))
 
 
 def seed_to_seed_line(first: Path, second: Path) -> str:
@@ -102,6 +106,16 @@ def seed_to_seed_line(first: Path, second: Path) -> str:
     return (f"seed 0 vs 1: composite SSIM {ssim_image(a, b):.4f}, on the water "
             f"{ssim_image(a, b, water):.4f}; mean radiance (r, g, b) {means[0]} vs "
             f"{means[1]}")
+
+
+def pair_mean_line(dirs: list[Path]) -> str:
+    """The composite SSIM of every pair of seeds i < j, as its mean over the K(K-1)/2 pairs
+    with the 95% jackknife interval over seeds (``seed_statistics.pair_mean_interval``)."""
+    images = [read_exr(d / "final.exr") for d in dirs]
+    pairs = {(i, j): ssim_image(images[i], images[j]) for i, j in seed_pairs(len(dirs))}
+    mean, low, high = pair_mean_interval(pairs, len(dirs))
+    return (f"seed to seed over {len(pairs)} pairs of {len(dirs)} seeds: composite SSIM "
+            f"{mean:.4f} (95% interval {low:.4f} .. {high:.4f})")
 
 
 @app.command("study")

@@ -2,10 +2,10 @@
 
 The top-level commands (``scenes``, ``compare``, ``video``, ``tune``, ``view``) are each their
 module's Typer app added without a name, which puts its command at the top level; the groups
-(``scene``, ``render``, ``bench``, ``validate``, ``study``) are their modules' apps added under
-their names. Every error a user can cause (``scene.errors.UserError`` and its subclasses) is
-printed as one line on stderr with exit status 2; an interruption exits 130 after what was
-finished is kept.
+(``scene``, ``render``, ``bench``, ``validate``, ``study``, ``reference``) are their modules'
+apps added under their names. Every error a user can cause (``scene.errors.UserError`` and
+its subclasses) is printed as one line on stderr with exit status 2; an interruption exits 130
+after what was finished is kept.
 """
 
 from __future__ import annotations
@@ -15,13 +15,24 @@ import sys
 import typer
 
 from scene.errors import UserError
-from waterbench import bench, compare, render, scenes, study, tune, validate, video, view
+from waterbench import (
+    bench,
+    compare,
+    reference_checks,
+    render,
+    scenes,
+    study,
+    tune,
+    validate,
+    video,
+    view,
+)
 
 app = typer.Typer(no_args_is_help=True, add_completion=False, pretty_exceptions_enable=False,
                   help="Measure real-time water optics against a physically based reference.")
 TOP_LEVEL = (scenes.listing_app, compare.app, video.app, tune.app, view.app)
 GROUPS = {"scene": scenes.app, "render": render.app, "bench": bench.app,
-          "validate": validate.app, "study": study.app}
+          "validate": validate.app, "study": study.app, "reference": reference_checks.app}
 for command_app in TOP_LEVEL:
     app.add_typer(command_app)
 for group_name, group_app in GROUPS.items():

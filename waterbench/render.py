@@ -5,6 +5,7 @@ Examples::
     waterbench render realtime --scene pool --out out/pool --size 256x256 \\
         --variant fresnel=schlick --variant shadows=pcf --geometry grid
     waterbench render reference --scene pool --out out/ref --size 256x256 --quality preview
+    waterbench render reference --scene pool --out out/seeds --size 32x24 --seeds 4
 
 ``--scene DIR/meta.json`` renders a render directory's scene again, with the options it was
 made with (``experiments.runs.reproduce``); options given on the command line win.
@@ -19,6 +20,7 @@ import typer
 import realtime
 import reference
 from experiments.runs.reproduce import record_scene, recorded_options
+from experiments.runs.seed_renders import SEEDS_FILE, render_seeds, seed_dir_name
 from realtime.presets import record_preset, resolve_preset
 from realtime.texture_memory import check_fits
 from scene.loading import load_scene, with_overrides
@@ -76,6 +78,9 @@ def render_reference_command(
     size: str = typer.Option(None, "--size", help="WxH, overrides camera.resolution"),
     quality: str = typer.Option(None, "--quality", help="preview|standard (default)|paper"),
     seed: int = typer.Option(None, "--seed", help="random seed (default 0)"),
+    seeds: int = typer.Option(1, "--seeds", min=1,
+                              help="with K > 1, seeds SEED..SEED+K-1 into OUT/seed-<n>/ and "
+                                   "OUT/seeds.json"),
     sets: list[str] = set_option(),
 ) -> None:
     """Render the physically based reference (Mitsuba 3) of a scene (--scene
@@ -85,6 +90,14 @@ def render_reference_command(
     quality = quality or recorded.get("quality") or "standard"
     seed = seed if seed is not None else recorded.get("seed", 0)
     chosen_size = parse_reference_size(size) or loaded.camera.resolution
+    if seeds > 1:
+        render_seeds(loaded, out, size=chosen_size, quality=quality, first=seed, count=seeds,
+                     on_render=lambda n, meta: typer.echo(
+                         f"{out / seed_dir_name(n)}: seed {n}, "
+                         f"{meta['total_ms'] / 1000:.1f}s"))
+        typer.echo(f"{out}: {seeds} seeds {seed}..{seed + seeds - 1}, {chosen_size[0]}x"
+                   f"{chosen_size[1]} {quality} -> {out / SEEDS_FILE}")
+        return
     meta = reference.render_reference(loaded, out, size=chosen_size, quality=quality, seed=seed)
     meta = record_scene(out, loaded, chosen_size, {"quality": quality, "seed": seed})
     stages = ", ".join(f"{k} {v / 1000:.1f}s" for k, v in meta["timings"].items())
