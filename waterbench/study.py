@@ -233,7 +233,7 @@ def bless(
     out: Path = typer.Argument(..., help="a study output directory with results"),
     thresholds: Path = typer.Option(None, "--thresholds", help="default: the shipped file"),
     margin: float = typer.Option(0.15, "--margin", min=0.0,
-                                 help="relative slack of each bound"),
+                                 help="relative slack of a score without an interval"),
 ) -> None:
     """Rewrite the thresholds file from measured results (scene x effect x metric)."""
     table = read_results(out)

@@ -80,15 +80,43 @@ def test_bless_then_check_holds_and_a_degraded_score_fails(finished, tmp_path):
     failures = th.check(worse, bounds)
     assert [(f.effect, f.metric) for f in failures] == [("composite", "ssim")]
     assert "composite ssim" in str(failures[0])
+    assert "blessed" in str(failures[0])  # both intervals are named
     before = path.read_text()
     th.check(worse, bounds)
     assert path.read_text() == before  # checking never rewrites the file
     assert th.bless(table, "synthetic", path) == 2
 
 
-def test_bound_directions():
-    assert th.bound_for("ssim", 0.9, 0.1) == ("min", pytest.approx(0.9 - 0.09 - 1e-3))
-    assert th.bound_for("mae", 0.2, 0.1) == ("max", pytest.approx(0.2 + 0.02 + 1e-3))
+def test_bound_directions_without_an_interval_use_the_relative_margin():
+    slack = th.ABSOLUTE_SLACK
+    assert th.bound_for("ssim", 0.9, 0.1) == ("min", pytest.approx(0.9 - 0.09 - slack))
+    assert th.bound_for("mae", 0.2, 0.1) == ("max", pytest.approx(0.2 + 0.02 + slack))
+
+
+def test_a_bound_lies_sqrt2_half_widths_of_the_blessed_interval_beyond_the_score():
+    slack = th.ABSOLUTE_SLACK
+    kind, bound = th.bound_for("ssim", 0.9, 0.5, 0.88, 0.92)  # the margin is not used
+    assert kind == "min" and bound == pytest.approx(0.9 - 2**0.5 * 0.02 - slack)
+    kind, bound = th.bound_for("flip", 0.1, 0.5, 0.09, 0.11)
+    assert kind == "max" and bound == pytest.approx(0.1 + 2**0.5 * 0.01 + slack)
+    # an exact score (every seed alike) keeps only the slack for the last digits
+    assert th.bound_for("mae", 0.2, 0.5, 0.2, 0.2)[1] == pytest.approx(0.2 + slack)
+
+
+def test_a_new_run_of_the_same_code_rarely_crosses_a_bound_and_a_shift_does():
+    """The size and power of the bound, on simulated studies: per-seed scores of K = 4 seeds
+    around one true value; blessing one run and checking a second, independent run."""
+    rng = np.random.default_rng(7)
+    from experiments.measure.seed_statistics import mean_interval
+
+    crossed, shifted_crossed, trials = 0, 0, 2000
+    for _ in range(trials):
+        blessed = mean_interval(0.8 + 0.01 * rng.standard_normal(4))
+        _, bound = th.bound_for("ssim", *blessed[:1], 0.0, *blessed[1:])
+        crossed += mean_interval(0.8 + 0.01 * rng.standard_normal(4))[0] < bound
+        shifted_crossed += mean_interval(0.76 + 0.01 * rng.standard_normal(4))[0] < bound
+    assert crossed / trials < 0.03  # one-sided: about 2.5 %, less with the t quantile
+    assert shifted_crossed / trials > 0.9  # four per-seed standard deviations worse
 
 
 def test_bad_thresholds_file_is_a_user_error(tmp_path):
