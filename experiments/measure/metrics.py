@@ -36,6 +36,7 @@ class MetricInfo:
     higher_is_better: bool
     unit: str
     description: str
+    valid: tuple[float, float] = (0.0, math.inf)  # every value the metric can take
 
 
 METRICS = {m.name: m for m in (
@@ -43,8 +44,9 @@ METRICS = {m.name: m for m in (
     MetricInfo("normal_error", False, "deg", "mean angle between surface normals"),
     MetricInfo("mae", False, "", "mean absolute error"),
     MetricInfo("rmse", False, "", "root-mean-square error"),
-    MetricInfo("ssim", True, "", "structural similarity, mean under the mask"),
-    MetricInfo("psnr", True, "dB", "peak signal-to-noise ratio of the tone-mapped images"),
+    MetricInfo("ssim", True, "", "structural similarity, mean under the mask", (-1.0, 1.0)),
+    MetricInfo("psnr", True, "dB", "peak signal-to-noise ratio of the tone-mapped images",
+               (-math.inf, math.inf)),
     MetricInfo("flip", False, "", "LDR FLIP of the tone-mapped images, mean under the mask"),
     MetricInfo("flip_hdr", False, "", "HDR FLIP of the linear images, mean under the mask"),
     MetricInfo("ciede2000", False, "", "mean CIEDE2000 colour difference"),

@@ -4,7 +4,9 @@
 the mean over seeds, its interval Student's t over them, and the squared-error metrics also get
 their debiased score (``experiments.measure.debiased``). ``floors_over_seeds`` scores every pair
 of seeds i < j (seed j against seed i as the reference); the floor is the mean over pairs with
-the jackknife interval of ``experiments.measure.seed_statistics``. A floor is *exact* when
+the jackknife interval of ``experiments.measure.seed_statistics``. Every interval is clipped to
+the values the metric can take (``MetricInfo.valid``: an error is never below 0, an SSIM never
+above 1), which keeps the true value inside it. A floor is *exact* when
 every pair matches perfectly (error 0 on the metric's error scale): the reference term is
 analytic, and the floor is not noise.
 
@@ -28,9 +30,17 @@ import numpy as np
 from experiments.measure.debiased import DEBIASED_METRICS, debiased_score
 from experiments.measure.effects import Effect, compare
 from experiments.measure.flags import error_scale
+from experiments.measure.metrics import METRICS
 from experiments.measure.seed_statistics import mean_interval, pair_mean_interval, seed_pairs
 
 NAN = math.nan
+
+
+def clipped(metric: str, low: float, high: float) -> tuple[float, float]:
+    """An interval's ends within the metric's valid values (NaN ends stay NaN)."""
+    lowest, highest = METRICS[metric].valid if metric in METRICS else (-math.inf, math.inf)
+    return (low if math.isnan(low) else min(max(low, lowest), highest),
+            high if math.isnan(high) else min(max(high, lowest), highest))
 
 
 @dataclass(frozen=True)
@@ -64,8 +74,10 @@ def scores_over_seeds(effect: Effect, test: dict, references: list[dict], metric
         score, low, high = mean_interval(values)
         debiased = (NAN, NAN, NAN)
         if name in DEBIASED_METRICS and len(references) >= 2:
-            debiased = debiased_score(effect, name, test, references)
-        out[name] = SeedScore(values, score, low, high, *debiased)
+            estimate, debiased_low, debiased_high = debiased_score(effect, name, test,
+                                                                   references)
+            debiased = (estimate, *clipped(name, debiased_low, debiased_high))
+        out[name] = SeedScore(values, score, *clipped(name, low, high), *debiased)
     return out
 
 
@@ -80,6 +92,7 @@ def floors_over_seeds(effect: Effect, references: list[dict], metric_names=None
     for name in names:
         values = {pair: float(scores[name]) for pair, scores in by_pair.items()}
         value, low, high = pair_mean_interval(values, count) if pairs else (NAN, NAN, NAN)
+        low, high = clipped(name, low, high)
         errors = error_scale(name, np.array(list(values.values()), np.float64))
         exact = bool(errors.size) and bool(np.all(errors == 0.0))
         out[name] = NoiseFloor(value, low, high, exact, len(pairs))

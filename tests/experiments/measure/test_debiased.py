@@ -91,3 +91,14 @@ def test_an_analytic_term_has_an_exact_floor_and_a_noisy_one_does_not():
     floors = floors_over_seeds(EFFECTS["fresnel"], noisy)
     assert not any(f.exact for f in floors.values())
     assert floors["mae"].low < floors["mae"].value < floors["mae"].high
+
+
+def test_intervals_stay_within_the_values_a_metric_can_take():
+    mask = np.ones((16, 16), np.float32)
+    test = {"shadows": np.zeros((16, 16), np.float32), "solid_mask": mask}
+    refs = [{"shadows": np.zeros((16, 16), np.float32), "solid_mask": mask} for _ in range(4)]
+    refs[0]["shadows"][0, 0] = 1.0  # one lit pixel in one seed: false shadow 1, 0, 0, 0
+    scores = scores_over_seeds(EFFECTS["shadows"], test, refs, ["false_shadow", "ssim"])
+    assert scores["false_shadow"].score == 0.25
+    assert scores["false_shadow"].low == 0.0 < scores["false_shadow"].high
+    assert scores["ssim"].high <= 1.0
