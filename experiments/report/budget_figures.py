@@ -23,7 +23,14 @@ from pathlib import Path
 import pandas as pd
 
 from experiments.report.figure_files import save_figure
-from experiments.report.tables import UNRESOLVED_MARK, format_score
+from experiments.report.tables import (
+    INTERVAL_NOTE,
+    PLUS_MINUS,
+    UNRESOLVED_MARK,
+    format_floor,
+    format_score,
+    interval_columns,
+)
 from experiments.runs.failures import FAILED_MARK
 from experiments.study.budget import ALL, NONE, ORACLE, SEED, UPGRADE, read_budget
 from scene.files import write_text
@@ -33,7 +40,8 @@ PRIMARY = "flip"
 BASELINES = (SEED, f"oracle:{NONE}")  # the rows the falls are measured from
 NOTE = ("In parentheses: the fall in error against seed (upgrades) or oracle:none (oracle "
         "rows); positive: closer to the reference (for SSIM, the rise). " + UNRESOLVED_MARK
-        + " marks a score within the reference's seed-to-seed noise floor. ms: median warm "
+        + " marks a score whose interval does not lie beyond the noise floor's. "
+        + INTERVAL_NOTE + " ms: median warm "
         "frame time; x seed: its ratio to the seed's. oracle:none is the seed's composite "
         "recomputed by the composite twin (equal to seed); oracle:TERM takes TERM from the "
         "reference on the pixels where both renderers see water; oracle:all takes all four, "
@@ -66,7 +74,7 @@ def budget_figures(out_dir, figures_dir, failed_scenes=()) -> list[Path]:
 
 def scene_rows(table: pd.DataFrame, scene: str) -> list[dict]:
     """The display rows of one scene: configuration, kind, cells per metric, ms, ratio."""
-    rows = table[table.scene == scene]
+    rows = interval_columns(table[table.scene == scene])
     result = []
     for configuration in dict.fromkeys(rows.configuration):
         chosen = rows[rows.configuration == configuration]
@@ -78,7 +86,8 @@ def scene_rows(table: pd.DataFrame, scene: str) -> list[dict]:
                 cells[metric] = ""
                 continue
             row = row.iloc[0]
-            cell = format_score(row.score, bool(row.resolved))
+            cell = format_score(row.score, bool(row.resolved), low=row.ci_low,
+                                high=row.ci_high)
             if configuration not in BASELINES and math.isfinite(row.fall):
                 cell += f" ({row.fall:+.3g})"
             cells[metric] = cell
@@ -86,9 +95,12 @@ def scene_rows(table: pd.DataFrame, scene: str) -> list[dict]:
         result.append({"configuration": configuration, "kind": first.kind, **cells,
                        "ms": f"{ms:.1f}" if math.isfinite(ms) else "",
                        "ratio": f"{ratio:.2f}" if math.isfinite(ratio) else ""})
-    floor = rows.drop_duplicates("metric").set_index("metric").noise_floor
+    floors = rows.drop_duplicates("metric").set_index("metric")
     result.append({"configuration": "noise floor", "kind": "floor",
-                   **{m: format_score(floor[m], True) if m in floor else "" for m, _ in COLUMNS},
+                   **{m: format_floor(floors.noise_floor[m], floors.noise_floor_ci_low[m],
+                                      floors.noise_floor_ci_high[m],
+                                      bool(floors.noise_floor_exact[m]))
+                      if m in floors.index else "" for m, _ in COLUMNS},
                    "ms": "", "ratio": ""})
     return result
 
@@ -148,7 +160,8 @@ def to_markdown(table: pd.DataFrame, failed=()) -> str:
 
 
 def _tex(text: str) -> str:
-    text = text.replace("_", r"\_").replace(UNRESOLVED_MARK, r"$^*$").replace("=", " = ")
+    text = (text.replace("_", r"\_").replace(UNRESOLVED_MARK, r"$^*$").replace("=", " = ")
+            .replace(PLUS_MINUS, r"$\pm$"))
     return text.replace("oracle:", "oracle: ")
 
 
