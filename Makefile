@@ -5,10 +5,12 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 STUDY ?= default
 STUDY_OUT ?= results/$(STUDY)
+# The report's browser components (package.json, pinned in package-lock.json)
+NODE_STAMP := node_modules/.package-lock.json
 
 .PHONY: setup system study test test-nightly lint bench clean
 
-setup: system $(STAMP)
+setup: system $(STAMP) $(NODE_STAMP)
 
 system:
 	@bash .ci/setup-system
@@ -19,9 +21,13 @@ $(STAMP): pyproject.toml
 	$(BIN)/python -m pip install --quiet -e ".[test]"
 	@touch $(STAMP)
 
+$(NODE_STAMP): package.json package-lock.json
+	npm ci --no-audit --no-fund --loglevel=error
+
 study: setup
 	$(BIN)/waterbench study run $(STUDY) --out $(STUDY_OUT)
 	$(BIN)/waterbench study figures $(STUDY_OUT)
+	$(BIN)/waterbench study report $(STUDY_OUT)
 
 # The suite a developer runs often: everything but the `slow` tests, the `generated` ones with a
 # few inputs each. The nightly run is the rest: every `slow` test and the `generated` ones at
@@ -44,4 +50,4 @@ bench: setup
 	$(BIN)/waterbench bench study $(STUDY) --out $(STUDY_OUT)
 
 clean:
-	rm -rf $(VENV) results .pytest_cache .hypothesis
+	rm -rf $(VENV) node_modules results .pytest_cache .hypothesis

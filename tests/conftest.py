@@ -15,6 +15,10 @@ A test marked ``mitsuba`` is skipped, with the one-line reason, when Mitsuba can
 reference here: not installed, no usable libLLVM for its LLVM backend, or a backend that fails
 to compile and run a kernel. The probe (``mitsuba_unusable``) runs once per session, at the
 first such test, and costs Mitsuba's import and one tiny kernel.
+
+``report_study`` is a small finished study on synthetic renders, with its web report built
+(``tests.experiments.report.report_fixtures``), made once per session for the report's unit
+and browser tests.
 """
 
 from __future__ import annotations
@@ -62,6 +66,16 @@ def gl():
         return get_context()
     except ContextError as error:
         pytest.skip(str(error))
+
+
+@pytest.fixture(scope="session")
+def report_study(tmp_path_factory):
+    """(the study's output directory, the ``ReportSummary`` of its report)."""
+    from experiments.report.web.build import build_report
+    from tests.experiments.report.report_fixtures import finished_study
+
+    out = finished_study(tmp_path_factory.mktemp("report-study") / "out")
+    return out, build_report(out)
 
 
 @functools.cache

@@ -1,4 +1,4 @@
-"""`waterbench study run | figures | check | bless`.
+"""`waterbench study run | figures | report | check | bless`.
 
 - ``study run STUDY --out DIR [--executor local|dask] [--scheduler ADDRESS] [--workers N]
   [--dry-run]``: STUDY is a shipped study's name (smoke, default, paper) or a TOML file. Before
@@ -12,6 +12,8 @@
 - ``study figures DIR``: figures and tables from DIR's results and cached renders; when the
   results, the budget, ``study.json`` and the code of ``experiments`` are what the figures
   already there were made from (``figures/.made-from.json``), it says so and makes nothing.
+- ``study report DIR [--out DIR/report]``: the supplemental web report
+  (``experiments.report.web.build``), a folder that opens from ``file://``.
 - ``study check DIR``: compare DIR's baseline scores with ``experiments/measure/thresholds.toml``; a
   bound whose score a failed render left out is named as not checked, and fails the check.
 - ``study bless DIR``: rewrite the thresholds file from DIR's results (the only way it changes);
@@ -166,6 +168,21 @@ def figures(out: Path = typer.Argument(..., help="a study output directory")) ->
     if (out / "figures" / "population.md").is_file():
         typer.echo(f"population table: {out / 'figures' / 'population.md'} and "
                    f"{out / 'figures' / 'population.tex'}")
+
+
+@app.command("report")
+def report(
+    out: Path = typer.Argument(..., help="a study output directory"),
+    to: Path = typer.Option(None, "--out", help="the report folder (default: DIR/report)"),
+) -> None:
+    """The supplemental web report: every comparison, flipped, wiped, zoomed and exposed."""
+    from experiments.report.web.build import build_report  # FLIP and the page code: only here
+
+    summary = build_report(out, to)
+    typer.echo(f"report: {summary.pages} comparison pages, {summary.size_bytes / 1e6:.1f} MB, "
+               f"in {summary.seconds:.1f} s; open {summary.path / 'index.html'}")
+    for line in summary.skipped:
+        typer.echo(f"left out: {line}", err=True)
 
 
 def _figure_inputs(out: Path) -> str:

@@ -66,7 +66,7 @@ def make_figures(out_dir) -> list[Path]:
 
 def _make_figures(out_dir: Path) -> list[Path]:
     table = read_results(out_dir)
-    cache_dir = _cache_dir(out_dir)
+    cache_dir = study_cache_dir(out_dir)
     failures = study_failures(out_dir)
     missing = missing_cells(failures)
     figures_dir = out_dir / "figures"
@@ -92,7 +92,8 @@ def _make_figures(out_dir: Path) -> list[Path]:
     return written
 
 
-def _cache_dir(out_dir: Path) -> Path:
+def study_cache_dir(out_dir: Path) -> Path:
+    """The render cache a study's results were computed from (``study.json``'s cache_dir)."""
     info = out_dir / "study.json"
     if not info.is_file():
         raise UserError(f"{out_dir}: not a study output directory (no study.json)")

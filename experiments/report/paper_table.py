@@ -65,7 +65,7 @@ def configuration_label(variant: str, effects_of) -> str:
 
 def paper_cells(results: pd.DataFrame, missing: pd.DataFrame | None = None) -> pd.DataFrame:
     """The baseline rows of each column's metric, with the configuration they belong to:
-    columns scene, configuration, effect, metric, score, noise_floor, resolved, worse,
+    columns scene, configuration, variant, effect, metric, score, noise_floor, resolved, worse,
     failed (``missing``: the cells a failed render left out, ``with_missing``)."""
     results = interval_columns(with_missing(results, missing))
     metrics = column_metrics(results)
@@ -80,13 +80,14 @@ def paper_cells(results: pd.DataFrame, missing: pd.DataFrame | None = None) -> p
     rows["_is_variant"] = rows.variant != "seed"
     rows["_effect"] = rows.variant.map(first_effect).fillna(-1)
     rows = rows.sort_values(["scene", "_is_variant", "_effect", "variant"], kind="stable")
-    return rows[["scene", "configuration", "effect", "metric", "score", "ci_low", "ci_high",
-                 "noise_floor", "noise_floor_ci_low", "noise_floor_ci_high",
+    return rows[["scene", "configuration", "variant", "effect", "metric", "score", "ci_low",
+                 "ci_high", "noise_floor", "noise_floor_ci_low", "noise_floor_ci_high",
                  "noise_floor_exact", "resolved", "worse", "failed"]].reset_index(drop=True)
 
 
-def _grid(cells: pd.DataFrame, cell) -> tuple[list[str], list[list[str]]]:
-    """(effect columns, rows of [scene, configuration, cell per effect])."""
+def grid_rows(cells: pd.DataFrame, cell) -> tuple[list[str], list[list[str]]]:
+    """(effect columns, rows of [scene, configuration, cell per effect]); ``cell(row)`` makes
+    the text of one result row."""
     effects = [e for e in EFFECTS if e in set(cells.effect)]
     rows = []
     for (scene, configuration), group in cells.groupby(["scene", "configuration"], sort=False):
@@ -148,7 +149,7 @@ def to_paper_markdown(cells: pd.DataFrame) -> str:
         text = format_score(r.score, r.resolved, r.worse, False, r.ci_low, r.ci_high)
         return text if text == "n/a" else f"{text} ({_floor(r)})"
 
-    effects, rows = _grid(cells, cell)
+    effects, rows = grid_rows(cells, cell)
     metrics = dict(zip(cells.effect, cells.metric))
     header = ["scene", "configuration"] + [
         f"{e}: {metric_label(metrics[e])} {direction_arrow(metrics[e], False)}"
@@ -168,7 +169,7 @@ def to_paper_latex(cells: pd.DataFrame, label: str = "tab:waterbench") -> str:
         return (f"\\makecell{{{text}\\\\ {{\\scriptsize "
                 f"({latex_cell(_floor(r))})}}}}")
 
-    effects, rows = _grid(cells, cell)
+    effects, rows = grid_rows(cells, cell)
     metrics = dict(zip(cells.effect, cells.metric))
     header = ["scene", "configuration"] + [
         f"\\makecell{{{e}\\\\ {latex_cell(metric_label(metrics[e]))} "

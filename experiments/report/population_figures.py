@@ -218,8 +218,9 @@ def _positions(values: pd.Series) -> tuple[np.ndarray, list[str] | None]:
     return np.array([labels.index(v) for v in values.astype(str)], float), labels
 
 
-def parameter_figure(population, summary, effect: str, metric: str):
-    """The score against each drawn parameter: seed and best variant, with binned medians."""
+def parameter_figure(population, summary, effect: str, metric: str, link=None):
+    """The score against each drawn parameter: seed and best variant, with binned medians;
+    ``link(scene, variant)``, where given, is the URL of each point (kept by the SVG backend)."""
     import matplotlib.pyplot as plt
 
     grid = score_grid(population, effect, metric)
@@ -238,8 +239,10 @@ def parameter_figure(population, summary, effect: str, metric: str):
             scores = grid[variant].dropna()
             x, labels = _positions(drawn.loc[scores.index, key])
             y = scores.to_numpy(float)
-            ax.scatter(x, y, s=7, alpha=0.5, color=colour, linewidths=0,
-                       label=variant_label(variant))
+            points = ax.scatter(x, y, s=7, alpha=0.5, color=colour, linewidths=0,
+                                label=variant_label(variant))
+            if link is not None:
+                points.set_urls([link(scene, variant) for scene in scores.index])
             bins = len(labels) if labels else max(2, min(MAX_BINS, round(np.sqrt(len(x)))))
             if len(np.unique(x)) > 1:
                 centres, medians = (_category_medians(x, y, len(labels)) if labels

@@ -93,7 +93,7 @@ def band_limit(metric: str, scores: np.ndarray, floors: np.ndarray) -> float:
 
 
 def _draw_line(ax, group: pd.DataFrame, metric: str, label: str, color, style: str,
-               labels: list[str] | None = None) -> None:
+               labels: list[str] | None = None, link=None) -> None:
     x, labels = sweep_values(group.value, labels)
     order = np.argsort(x, kind="stable")
     x = x[order]
@@ -101,6 +101,10 @@ def _draw_line(ax, group: pd.DataFrame, metric: str, label: str, color, style: s
     floors = group.noise_floor.to_numpy(float)[order]
     shown = np.where(np.isfinite(scores), scores, np.nan)
     ax.plot(x, shown, marker="o", ms=3, color=color, linestyle=style, label=label)
+    if link is not None:  # the points again, each a link (kept by the SVG backend)
+        points = ax.scatter(x, shown, s=14, color=color, zorder=3)
+        points.set_urls([link(r.scene, r.effect, r.variant, r.value)
+                         for r in group.iloc[order].itertuples()])
     finite = np.isfinite(floors)
     if finite.any():
         ax.fill_between(x[finite], floors[finite], band_limit(metric, scores, floors),
@@ -146,9 +150,11 @@ def failed_points(gone: pd.DataFrame) -> str:
     return f"not shown, a render failed: {shown}"
 
 
-def sweep_figure(table: pd.DataFrame, parameter: str, missing: pd.DataFrame | None = None):
+def sweep_figure(table: pd.DataFrame, parameter: str, missing: pd.DataFrame | None = None,
+                 link=None):
     """The figure of one swept parameter: rows = effects, panels = metrics (see ``panels``);
-    ``missing`` holds the cells a failed render left out."""
+    ``missing`` holds the cells a failed render left out; ``link(scene, effect, variant,
+    value)``, where given, is the URL of each point (the SVG backend writes it)."""
     import matplotlib.pyplot as plt
 
     rows = table[table.parameter == parameter]
@@ -186,7 +192,7 @@ def sweep_figure(table: pd.DataFrame, parameter: str, missing: pd.DataFrame | No
                         role = ROLES.get(metric)
                         label += f": {metric_label(metric)}" + (f" ({role})" if role else "")
                     _draw_line(ax, group, metric, label, colors[k % len(colors)], style,
-                               labels)
+                               labels, link)
             _set_x_axis(ax, values, parameter)
             if j == 0 and not left_out.empty:
                 ax.text(0.02, 0.02, failed_points(left_out), transform=ax.transAxes,
