@@ -34,6 +34,7 @@ from experiments.runs import failures
 from experiments.runs.cache import PACKAGE_ROOT
 from experiments.runs.executors import EXECUTORS, ExecutorError
 from experiments.study import runner
+from experiments.study.animation import animation_line
 from experiments.study.plan import make_plan
 from experiments.study.population import population_line
 from experiments.study.population_files import TABLES as POPULATION_TABLES
@@ -77,6 +78,7 @@ def run(
         typer.echo(_missing_line(spec, plan, needed, cache_dir))
         if spec.population is not None:
             typer.echo(population_line(spec.population))
+        _echo_animation(spec)
         _echo_retries(out, needed)
         if getattr(spec, "tune", ()):
             typer.echo(_tuning_line(spec))
@@ -110,6 +112,12 @@ def _report_failures(out: Path, summary) -> None:
     typer.echo(f"failures: {out / failures.CSV} and {out / failures.FOLDER}/")
 
 
+def _echo_animation(spec) -> None:
+    """Say what an ``[animation]`` renders, frames and seeds (before anything renders)."""
+    if getattr(spec, "animation", None) is not None:
+        typer.echo(animation_line(spec.animation, spec.scenes, spec.quality, len(spec.seeds)))
+
+
 def _echo_retries(out: Path, needed) -> None:
     """Say how many of the missing renders failed before (they are tried again)."""
     again = set(failures.read_records(out)) & set(needed)
@@ -132,6 +140,7 @@ def _dry_run(spec, out: Path, cache: Path | None, variants) -> None:
     typer.echo(_missing_line(spec, plan, needed, cache_dir))
     if spec.population is not None:
         typer.echo(population_line(spec.population))
+    _echo_animation(spec)
     _echo_retries(out, needed)
     typer.echo(f"{len(todo)} of {len(plan.evaluations)} comparisons and "
                f"{len(budget_todo)} of {len(plan.budgets)} error budgets to compute "

@@ -54,6 +54,9 @@ METRICS = {m.name: m for m in (
     MetricInfo("false_shadow", False, "", "fraction of truly lit pixels shown shadowed (acne)"),
     MetricInfo("false_light", False, "", "fraction of truly shadowed pixels shown lit "
                                          "(peter-panning)"),
+    # of an animation, not of one frame pair: experiments.measure.temporal computes it
+    MetricInfo("flicker", False, "", "RMS error of the frame-to-frame difference under the "
+                                     "mask (temporal)"),
 )}
 
 

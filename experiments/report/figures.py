@@ -13,6 +13,10 @@ Written to ``OUT/figures/``, each as PDF (TrueType fonts embedded, ``pdf.fonttyp
   ``experiments.report.tables``);
 - ``paper.md`` and ``paper.tex``: the paper table, one row per scene and configuration, one
   column per effect's primary metric with its noise floor (``experiments.report.paper_table``);
+- ``animation_<effect>``, ``animation.md|tex``: every metric of every animated effect against
+  time with the noise band, and the still-frame score beside the temporal (flicker) score, when
+  the study has an ``[animation]`` (``experiments.report.animation_figures``; its rows are left
+  out of the sweep figures);
 - ``population_*``, ``population.md|tex``, ``largest_source.md|tex``, ``sensitivity.md|tex``:
   statistics over a population of random scenes, when the study drew one
   (``OUT/population_summary.parquet``; ``experiments.report.population_figures``).
@@ -34,6 +38,7 @@ import numpy as np
 import pandas as pd
 
 from experiments.measure.effects import EFFECTS, load_buffers
+from experiments.report.animation_figures import animation_figures, without_animation
 from experiments.report.budget_figures import budget_figures
 from experiments.report.figure_files import print_style, save_figure
 from experiments.report.paper_table import paper_cells, to_paper_latex, to_paper_markdown
@@ -83,9 +88,12 @@ def _make_figures(out_dir: Path) -> list[Path]:
         figure = crops_figure(table, effect, cache_dir, missing)
         if figure is not None:
             written += save_figure(figure, figures_dir / f"crops_{effect}")
-    for parameter in sorted(p for p in set(table.parameter) | set(missing.parameter) if p):
-        written += save_figure(sweep_figure(table, parameter, missing),
+    swept, swept_missing = without_animation(table, missing)
+    for parameter in sorted(p for p in set(swept.parameter) | set(swept_missing.parameter)
+                            if p):
+        written += save_figure(sweep_figure(swept, parameter, swept_missing),
                                figures_dir / f"sweep_{_slug(parameter)}")
+    written += animation_figures(table, figures_dir, missing)
     written += budget_figures(out_dir, figures_dir, missing_budgets(failures))
     if (out_dir / POPULATION_SUMMARY).is_file():
         written += population_figures(out_dir, figures_dir)

@@ -10,7 +10,8 @@ For each metric of the evaluation's effect (``experiments.measure.seed_scores``)
   every pair agrees perfectly (an analytic reference term);
 - ``debiased_score`` with ``debiased_ci_low`` / ``debiased_ci_high``: RMSE, PSNR and relMSE
   with the reference's variance removed (NaN for the other metrics);
-- ``resolved`` by the rule of ``experiments.measure.flags``.
+- ``resolved`` by the rule of ``experiments.measure.flags``;
+- ``time``: an animation frame's water.time (NaN for a still evaluation).
 
 The floors depend only on the reference renders, the effect and its metrics, so one process
 computes each once and reuses it for every variant measured against the same seeds.
@@ -64,7 +65,9 @@ def evaluate(plan: Plan, evaluation: Evaluation, cache_dir) -> list[dict]:
         rows.append({
             "study": evaluation.study, "scene": evaluation.scene, "effect": evaluation.effect,
             "variant": evaluation.variant, "parameter": evaluation.parameter,
-            "value": evaluation.value, "metric": metric, "score": score.score,
+            "value": evaluation.value,
+            "time": float("nan") if evaluation.time is None else evaluation.time,
+            "metric": metric, "score": score.score,
             "ci_low": score.low, "ci_high": score.high,
             "seed_scores": format_values(score.per_seed), "seeds": len(references),
             "noise_floor": floor.value, "noise_floor_ci_low": floor.low,

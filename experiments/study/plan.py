@@ -11,6 +11,11 @@ render with every reference seed, and the seeds with each other (the noise floor
 shared between evaluations (e.g. the reference when only ``realtime.*`` knobs are swept)
 appear once.
 
+A study's ``[animation]`` (``experiments.study.animation``) adds, per animated scene, frame,
+effect and variant, one evaluation of that frame (``parameter = "water.time"``, ``time`` set)
+against the frame's own reference seeds, and per scene, effect and variant one
+``TemporalEvaluation`` over all the frames (the ``flicker`` rows).
+
 Example::
 
     >>> plan = make_plan(load_study("smoke"), {"geometry": ["seed", "normal_map"]})
@@ -22,9 +27,10 @@ from __future__ import annotations
 import json
 from dataclasses import dataclass
 
-from experiments.measure import debiased, flags, metrics, seed_scores, seed_statistics
+from experiments.measure import debiased, flags, metrics, seed_scores, seed_statistics, temporal
 from experiments.measure import effects as effect_definitions
 from experiments.runs.cache import content_key, modules_version, render_spec
+from experiments.study.animation import ANIMATION, TIME_KEY
 from experiments.study.budget import budget_job
 from experiments.study.knobs import overrides_of
 from experiments.study.study_file import Study
@@ -48,10 +54,29 @@ class Evaluation:
     realtime: str  # render keys
     references: tuple[str, ...]  # one per reference seed, in the study's order
     key: str
+    time: float | None = None  # an animation frame's water.time (None: not a frame)
 
     @property
     def renders(self) -> tuple[str, ...]:
         return (self.realtime, *self.references)
+
+
+@dataclass(frozen=True)
+class TemporalEvaluation:
+    """The temporal score of one scene, effect and variant over an animation's frames."""
+    study: str
+    scene: str
+    effect: str
+    variant: str
+    parameter: str  # ANIMATION
+    value: str  # the animation's label
+    metrics: tuple[str, ...]  # (temporal.FLICKER,)
+    frames: tuple[Evaluation, ...]  # the frames' evaluations, in time order
+    key: str
+
+    @property
+    def renders(self) -> tuple[str, ...]:
+        return tuple(k for frame in self.frames for k in frame.renders)
 
 
 @dataclass(frozen=True)
@@ -126,7 +151,45 @@ def make_plan(study: Study, known_variants: dict[str, list[str]],
                     evaluations.append(tuned_evaluation(study, label, effect, scene, size,
                                                         tuned_here[effect], seed_variants,
                                                         refs, add, metrics_code))
+        if study.animation is not None and label in study.animation.scenes:
+            evaluations += animation_evaluations(study, label, add, seed_variants, metrics_code)
     return Plan(study, renders, tuple(evaluations), tuple(budgets))
+
+
+def animation_evaluations(study, label, add, seed_variants, metrics_code) -> list:
+    """One scene's frame evaluations, then its temporal ones (effect by effect, variant by
+    variant); ``add(spec, label)`` puts a render in the plan and gives its key."""
+    animation, size = study.animation, study.scene_size(label)
+    frames: dict[tuple[str, str], list[Evaluation]] = {}
+    for time, seeds in zip(animation.times(study.scenes[label]), animation.frame_seeds,
+                           strict=True):
+        scene = with_overrides(study.scenes[label], {TIME_KEY: time}, study.source)
+        where, value = f"{label} t={time:g}", value_label(time)
+        refs = [add(render_spec("reference", scene, size,
+                                {"quality": study.quality, "seed": seed}),
+                    f"{where} seed {seed}") for seed in seeds]
+        for effect in animation.effects:
+            for variant in animation.variants[effect]:
+                rt = add(render_spec("realtime", scene, size,
+                                     {"variants": configuration(variant, effect, seed_variants),
+                                      "geometry": study.geometry}),
+                         where + ("" if variant == "seed" else f" {variant}"
+                                  if variant.startswith(PRESET_LABEL) else f" {effect}={variant}"))
+                metrics = study.metrics[effect]
+                key = content_key([study.name, label, effect, variant, TIME_KEY, value, rt, refs,
+                                   metrics, metrics_code])
+                frames.setdefault((effect, variant), []).append(Evaluation(
+                    study.name, label, effect, variant, TIME_KEY, value, metrics, rt,
+                    tuple(refs), key, time))
+    temporal_code = modules_version(temporal)
+    result = [frame for group in frames.values() for frame in group]
+    for (effect, variant), group in frames.items():
+        key = content_key([study.name, label, effect, variant, ANIMATION, animation.label,
+                           [frame.renders for frame in group], metrics_code, temporal_code])
+        result.append(TemporalEvaluation(study.name, label, effect, variant, ANIMATION,
+                                         animation.label, (temporal.FLICKER,), tuple(group),
+                                         key))
+    return result
 
 
 def tuned_knobs(by_effect: dict) -> dict:

@@ -1,19 +1,22 @@
 """Results in long format: one row per (scene, effect, variant, sweep point, metric).
 
-Columns: study, scene, effect, variant, parameter, value, metric; score, ci_low, ci_high,
+Columns: study, scene, effect, variant, parameter, value, time, metric; score, ci_low, ci_high,
 seed_scores, seeds; noise_floor, noise_floor_ci_low, noise_floor_ci_high, noise_floor_exact;
 debiased_score, debiased_ci_low, debiased_ci_high; resolved, worse_than_seed,
 higher_is_better; realtime_ms, realtime_cold_ms, reference_s; realtime_hash, reference_hash
 (seed 0's), noise_hash (the second seed's), reference_hashes (every seed's); versions (JSON of
 package versions). The statistical columns over the K reference seeds are those of
 ``experiments.study.evaluation_rows``; ``resolved`` and ``worse_than_seed`` follow the one rule
-of ``experiments.measure.flags``. ``parameter`` is "" (and ``value``
-"") on baseline rows; ``value`` is a string (numbers as JSON) so that sweeps over strings
-(``realtime.shadow_culling``) fit. ``realtime_ms`` is the real-time render's median warm frame time
-and ``realtime_cold_ms`` its first frame with pipeline construction and shader compilation
-(``realtime.render``). ``worse_than_seed`` (``experiments.measure.flags``) is computed over the
-whole table when it is written: a non-seed variant whose error exceeds the seed's at the same
-scene, effect, metric and sweep point, by the paired test over the seeds.
+of ``experiments.measure.flags``. ``parameter`` is "" (and ``value`` "") on baseline rows;
+``value`` is a string (numbers as JSON) so that sweeps over strings (``realtime.shadow_culling``)
+fit. ``time`` is an animation frame's ``water.time`` (s) on the rows of that frame
+(``parameter = "water.time"``) and NaN on every other row, the temporal ``flicker`` rows
+(``parameter = "animation"``, ``experiments.study.animation``) included; those name no single
+render, so their hash columns are "". ``realtime_ms`` is the real-time render's median warm
+frame time and ``realtime_cold_ms`` its first frame with pipeline construction and shader
+compilation (``realtime.render``). ``worse_than_seed`` (``experiments.measure.flags``) is
+computed over the whole table when it is written: a non-seed variant whose error exceeds the
+seed's at the same scene, effect, metric and sweep point, by the paired test over the seeds.
 
 Rows of each evaluation are written to ``OUT/rows/<key>.json`` atomically as soon as they are
 computed, so an interrupted run keeps them; ``results.parquet`` and ``results.csv`` are then
@@ -38,13 +41,13 @@ from experiments.measure.flags import worse_than_seed
 from scene.errors import UserError
 from scene.files import atomic_write, read_json, write_json
 
-COLUMNS = ("study", "scene", "effect", "variant", "parameter", "value", "metric", "score",
+COLUMNS = ("study", "scene", "effect", "variant", "parameter", "value", "time", "metric", "score",
            "ci_low", "ci_high", "seed_scores", "seeds", "noise_floor", "noise_floor_ci_low",
            "noise_floor_ci_high", "noise_floor_exact", "debiased_score", "debiased_ci_low",
            "debiased_ci_high", "resolved", "worse_than_seed", "higher_is_better", "realtime_ms",
            "realtime_cold_ms", "reference_s", "realtime_hash", "reference_hash", "noise_hash",
            "reference_hashes", "versions")
-FLOAT_COLUMNS = ("score", "ci_low", "ci_high", "noise_floor", "noise_floor_ci_low",
+FLOAT_COLUMNS = ("time", "score", "ci_low", "ci_high", "noise_floor", "noise_floor_ci_low",
                  "noise_floor_ci_high", "debiased_score", "debiased_ci_low", "debiased_ci_high",
                  "realtime_ms", "realtime_cold_ms", "reference_s")
 _PACKAGES = ("waterbench", "numpy", "mitsuba", "drjit", "moderngl", "scikit-image",

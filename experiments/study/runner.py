@@ -23,7 +23,9 @@ the texture-memory budget (``realtime.texture_memory``) and every reference rend
 the reference's memory estimate (``reference.memory``).
 
 Re-running computes only what changed: a render whose key exists is reused and an evaluation
-whose rows exist is not recomputed. An interruption (Ctrl-C) keeps every finished render and
+whose rows exist is not recomputed (an animation's frames are ordinary renders and
+evaluations; its temporal rows are computed once every frame is rendered,
+``experiments.study.animation_rows``). An interruption (Ctrl-C) keeps every finished render and
 row and writes the results of what is done.
 
 A render that fails does not stop the run: it is recorded (``experiments.runs.failures``, and under
@@ -51,8 +53,9 @@ from experiments.runs.executors import run_renders
 from experiments.runs.lock import StudyLock
 from experiments.runs.progress import StudyProgress
 from experiments.study import budget, results
+from experiments.study.animation_rows import evaluate_temporal
 from experiments.study.evaluation_rows import evaluate
-from experiments.study.plan import Plan, make_plan
+from experiments.study.plan import Plan, TemporalEvaluation, make_plan
 from experiments.study.population_files import population_dir, write_population_files
 from experiments.study.study_file import Study
 from experiments.study.tuning import study_tunings, write_tuning_summary
@@ -137,7 +140,8 @@ def _run_study(study: Study, out_dir, *, executor, workers, scheduler, cache_dir
             for evaluation in [e for e in waiting
                                if set(e.renders) <= ready]:
                 progress.start(f"comparing {evaluation.scene} {evaluation.effect}")
-                rows = evaluate(plan, evaluation, cache_dir)
+                rows = (evaluate_temporal if isinstance(evaluation, TemporalEvaluation)
+                        else evaluate)(plan, evaluation, cache_dir)
                 results.save_rows(out_dir, evaluation.key, rows)
                 waiting.remove(evaluation)
                 evaluated += 1

@@ -41,6 +41,10 @@ file and the dotted key, which the command line prints as one line with exit sta
     effects = ["geometry"]            # optional: default every effect of the study
     scenes = ["pool"]                 # optional: default every scene of the study
 
+    [animation]                       # frames t = start + i / fps, each scored, and the
+    seconds = 2.0                     # flicker score: experiments.study.animation
+    fps = 12.0
+
 Example::
 
     >>> study = load_study("smoke")
@@ -55,6 +59,7 @@ from pathlib import Path
 
 from experiments.measure.effects import EFFECTS
 from experiments.measure.metrics import METRICS
+from experiments.study.animation import Animation, parse_animation
 from experiments.study.knobs import TUNABLE_EFFECTS
 from experiments.study.population import Population, parse_population
 from experiments.study.study_checks import string_list, typed
@@ -72,7 +77,7 @@ QUALITIES = ("preview", "standard", "paper")
 GEOMETRIES = ("auto", "tessellation", "grid")
 _KEYS = {"name", "description", "scenes", "effects", "size", "quality", "seeds", "geometry",
          "metrics", "overrides", "variants", "sweeps", "budget", "presets", "tune",
-         "tune_on", "tune_evaluations", "population"}
+         "tune_on", "tune_evaluations", "population", "animation"}
 ALL = "all"  # ``variants = "all"``: every shipped variant
 
 
@@ -105,6 +110,7 @@ class Study:
     tune_on: str = ""  # the scene the knobs are fitted on ("": each scene on itself)
     tune_evaluations: int = 150
     population: Population | None = None  # the drawn scenes' settings and values
+    animation: Animation | None = None  # frames scored one by one and in time
 
     def scene_size(self, label: str) -> tuple[int, int]:
         return self.size or tuple(self.scenes[label].camera.resolution)
@@ -190,9 +196,13 @@ def study_from_dict(data: dict, source: str = "<study>", base_dir: Path | None =
     tune, tune_on, tune_evaluations = _tune_keys(data, effects, scenes, fail)
     sweeps = tuple(parse_sweep(s, i, scenes, effects, overrides, source, fail)
                    for i, s in enumerate(typed(data.get("sweeps", []), list, "sweeps", fail)))
+    animation = None
+    if "animation" in data:
+        animation = parse_animation(data["animation"], scenes, effects, variants, presets,
+                                    sweeps, seeds, source, fail)
     return Study(name, description, source, scenes, tuple(effects), variants, sweeps, size,
                  quality, tuple(seeds), geometry, metrics, budget, presets, tune,
-                 tune_on, tune_evaluations, population)
+                 tune_on, tune_evaluations, population, animation)
 
 
 def _presets(names, fail) -> tuple[str, ...]:

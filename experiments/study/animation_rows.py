@@ -1,0 +1,75 @@
+"""The temporal rows of an animation: one ``flicker`` row per scene, effect and variant.
+
+The score, its interval, the noise floor with its interval and exactness, and the debiased
+score are those of ``experiments.measure.temporal`` over the frames of the
+``TemporalEvaluation``, each frame read once and dropped after its pair; ``seed_scores`` holds
+the per-seed scores F_k (against the k-th seed of every frame), so that ``worse_than_seed``
+pairs a variant with the seed by seeds as for every other row; ``resolved`` is the one rule
+of ``experiments.measure.flags``. ``time`` is NaN; ``realtime_ms`` is the mean warm frame time
+over the frames, ``realtime_cold_ms`` the first frame's cold time and ``reference_s`` the mean
+over frames of the first seed's time. The rows name no single render: the hash columns are "".
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from experiments.measure.effects import EFFECTS, load_buffers
+from experiments.measure.flags import is_resolved
+from experiments.measure.metrics import METRICS
+from experiments.measure.seed_statistics import format_values
+from experiments.measure.temporal import FLICKER, EffectFlicker
+from experiments.runs.cache import read_meta, render_dir
+from experiments.study import results
+from experiments.study.evaluation_rows import realtime_ms
+from experiments.study.plan import Plan, TemporalEvaluation
+
+
+def temporal_stems(effect_name: str) -> set[str]:
+    """The buffers the temporal score of an effect reads: its buffer and its mask."""
+    effect = EFFECTS[effect_name]
+    return {effect.buffer} | ({effect.mask} if effect.mask else set())
+
+
+def evaluate_temporal(plan: Plan, evaluation: TemporalEvaluation, cache_dir) -> list[dict]:
+    """The ``flicker`` row of one scene, effect and variant."""
+    effect = EFFECTS[evaluation.effect]
+    stems = temporal_stems(evaluation.effect)
+    seeds = len(evaluation.frames[0].references)
+    flicker = EffectFlicker(effect, seeds)
+    warm, reference_s = [], []
+    for frame in evaluation.frames:
+        flicker.add_frame(load_buffers(render_dir(cache_dir, plan.renders[frame.realtime]),
+                                       stems),
+                          [load_buffers(render_dir(cache_dir, plan.renders[key]), stems)
+                           for key in frame.references])
+        warm.append(realtime_ms(read_meta(cache_dir, plan.renders[frame.realtime]), "warm_ms"))
+        meta = read_meta(cache_dir, plan.renders[frame.references[0]])
+        reference_s.append(float(meta.get("total_ms", math.nan)) / 1000.0)
+    score = flicker.result()
+    cold = realtime_ms(read_meta(cache_dir, plan.renders[evaluation.frames[0].realtime]),
+                       "cold_ms")
+    return [{
+        "study": evaluation.study, "scene": evaluation.scene, "effect": evaluation.effect,
+        "variant": evaluation.variant, "parameter": evaluation.parameter,
+        "value": evaluation.value, "time": math.nan, "metric": FLICKER,
+        "score": score.score, "ci_low": score.low, "ci_high": score.high,
+        "seed_scores": format_values(score.per_seed), "seeds": seeds,
+        "noise_floor": score.floor, "noise_floor_ci_low": score.floor_low,
+        "noise_floor_ci_high": score.floor_high, "noise_floor_exact": score.floor_exact,
+        "debiased_score": score.debiased, "debiased_ci_low": score.debiased_low,
+        "debiased_ci_high": score.debiased_high,
+        "resolved": bool(is_resolved(FLICKER, score.score, score.low, score.high, score.floor,
+                                     score.floor_low, score.floor_high)),
+        "higher_is_better": METRICS[FLICKER].higher_is_better,
+        "realtime_ms": _mean(warm), "realtime_cold_ms": cold, "reference_s": _mean(reference_s),
+        "realtime_hash": "", "reference_hash": "", "noise_hash": "", "reference_hashes": "",
+        "versions": results.package_versions(),
+    }]
+
+
+def _mean(values) -> float:
+    values = np.asarray(values, np.float64)
+    return float(values.mean()) if values.size and np.isfinite(values).all() else math.nan
