@@ -14,7 +14,8 @@ appear once.
 A study's ``[animation]`` (``experiments.study.animation``) adds, per animated scene, frame,
 effect and variant, one evaluation of that frame (``parameter = "water.time"``, ``time`` set)
 against the frame's own reference seeds, and per scene, effect and variant one
-``TemporalEvaluation`` over all the frames (the ``flicker`` rows).
+``TemporalEvaluation`` over all the frames (the ``flicker`` rows); a sweep with ``animate``
+adds one per point of the sweep, over that point's frames.
 
 Example::
 
@@ -68,8 +69,8 @@ class TemporalEvaluation:
     scene: str
     effect: str
     variant: str
-    parameter: str  # ANIMATION
-    value: str  # the animation's label
+    parameter: str  # ANIMATION, or the parameter of an animated sweep
+    value: str  # the animation's label, or the sweep point's value
     metrics: tuple[str, ...]  # (temporal.FLICKER,)
     frames: tuple[Evaluation, ...]  # the frames' evaluations, in time order
     key: str
@@ -158,37 +159,65 @@ def make_plan(study: Study, known_variants: dict[str, list[str]],
 
 def animation_evaluations(study, label, add, seed_variants, metrics_code) -> list:
     """One scene's frame evaluations, then its temporal ones (effect by effect, variant by
-    variant); ``add(spec, label)`` puts a render in the plan and gives its key."""
+    variant), then the temporal ones of every point of each sweep with ``animate = true``
+    (their frames are rendered and scored in time, not written as frame rows);
+    ``add(spec, label)`` puts a render in the plan and gives its key."""
+    animation, scene = study.animation, study.scenes[label]
+    frames = _frames(study, label, scene, animation.effects, add, seed_variants, metrics_code,
+                     label)
+    result = [frame for group in frames.values() for frame in group]
+    result += _temporal(study, label, frames, ANIMATION, animation.label, metrics_code)
+    for sweep in study.sweeps:
+        if not sweep.animate or label not in sweep.scenes:
+            continue
+        effects = tuple(e for e in animation.effects if e in sweep.effects)
+        for value in sweep.values:
+            swept = with_overrides(scene, {sweep.parameter: value}, study.source)
+            point = _frames(study, label, swept, effects, add, seed_variants, metrics_code,
+                            f"{label} {sweep.parameter}={value_label(value)}")
+            result += _temporal(study, label, point, sweep.parameter, value_label(value),
+                                metrics_code)
+    return result
+
+
+def _frames(study, label, scene, effects, add, seed_variants, metrics_code,
+            where: str) -> dict[tuple[str, str], list[Evaluation]]:
+    """(effect, variant) -> the evaluation of each frame of ``scene``, in time order."""
     animation, size = study.animation, study.scene_size(label)
     frames: dict[tuple[str, str], list[Evaluation]] = {}
-    for time, seeds in zip(animation.times(study.scenes[label]), animation.frame_seeds,
-                           strict=True):
-        scene = with_overrides(study.scenes[label], {TIME_KEY: time}, study.source)
-        where, value = f"{label} t={time:g}", value_label(time)
-        refs = [add(render_spec("reference", scene, size,
+    for time, seeds in zip(animation.times(scene), animation.frame_seeds, strict=True):
+        moved = with_overrides(scene, {TIME_KEY: time}, study.source)
+        at, value = f"{where} t={time:g}", value_label(time)
+        refs = [add(render_spec("reference", moved, size,
                                 {"quality": study.quality, "seed": seed}),
-                    f"{where} seed {seed}") for seed in seeds]
-        for effect in animation.effects:
+                    f"{at} seed {seed}") for seed in seeds]
+        for effect in effects:
             for variant in animation.variants[effect]:
-                rt = add(render_spec("realtime", scene, size,
+                rt = add(render_spec("realtime", moved, size,
                                      {"variants": configuration(variant, effect, seed_variants),
                                       "geometry": study.geometry}),
-                         where + ("" if variant == "seed" else f" {variant}"
-                                  if variant.startswith(PRESET_LABEL) else f" {effect}={variant}"))
+                         at + ("" if variant == "seed" else f" {variant}"
+                               if variant.startswith(PRESET_LABEL) else f" {effect}={variant}"))
                 metrics = study.metrics[effect]
                 key = content_key([study.name, label, effect, variant, TIME_KEY, value, rt, refs,
                                    metrics, metrics_code])
                 frames.setdefault((effect, variant), []).append(Evaluation(
                     study.name, label, effect, variant, TIME_KEY, value, metrics, rt,
                     tuple(refs), key, time))
+    return frames
+
+
+def _temporal(study, label, frames, parameter: str, value: str,
+              metrics_code) -> list[TemporalEvaluation]:
+    """The temporal evaluation of each (effect, variant) over its ``frames``, in the rows'
+    ``parameter`` and ``value`` (the animation's label, or a sweep point)."""
     temporal_code = modules_version(temporal)
-    result = [frame for group in frames.values() for frame in group]
+    result = []
     for (effect, variant), group in frames.items():
-        key = content_key([study.name, label, effect, variant, ANIMATION, animation.label,
+        key = content_key([study.name, label, effect, variant, parameter, value,
                            [frame.renders for frame in group], metrics_code, temporal_code])
-        result.append(TemporalEvaluation(study.name, label, effect, variant, ANIMATION,
-                                         animation.label, (temporal.FLICKER,), tuple(group),
-                                         key))
+        result.append(TemporalEvaluation(study.name, label, effect, variant, parameter, value,
+                                         (temporal.FLICKER,), tuple(group), key))
     return result
 
 

@@ -200,6 +200,12 @@ def study_from_dict(data: dict, source: str = "<study>", base_dir: Path | None =
     if "animation" in data:
         animation = parse_animation(data["animation"], scenes, effects, variants, presets,
                                     sweeps, seeds, source, fail)
+    for i, sweep in enumerate(sweeps):
+        if sweep.animate and animation is None:
+            fail(f"sweeps[{i}].animate", "needs the study's [animation] (its frames)")
+        if sweep.animate and not set(sweep.effects) & set(animation.effects):
+            fail(f"sweeps[{i}].animate", "none of the sweep's effects is animated "
+                                         f"(the animation scores {', '.join(animation.effects)})")
     return Study(name, description, source, scenes, tuple(effects), variants, sweeps, size,
                  quality, tuple(seeds), geometry, metrics, budget, presets, tune,
                  tune_on, tune_evaluations, population, animation)

@@ -3,7 +3,10 @@
 A sweep table names a dotted scene key (``water.waves.0.amplitude``, ``camera.distance``,
 ``realtime.shadow_bias``), its values, and optionally the effects and scenes it applies to
 (default: every one of the study). Each value is applied to each scene and checked as a scene
-file would be, so a value the scene cannot take fails when the study is read.
+file would be, so a value the scene cannot take fails when the study is read. ``animate =
+true`` (with the study's ``[animation]``) also gives every point of the sweep, for each of its
+effects the animation scores, the temporal (flicker) score over the animation's frames
+(``experiments.study.animation``): a temporal column beside the still scores of the sweep.
 
 Example::
 
@@ -12,6 +15,7 @@ Example::
     values = [1.0, 3.0, 6.0]
     effects = ["fresnel"]
     scenes = ["flat"]
+    animate = false           # true: also the flicker score of each point (needs [animation])
 """
 
 from __future__ import annotations
@@ -22,7 +26,7 @@ from experiments.study.study_checks import string_list, typed
 from scene.errors import SceneError
 from scene.loading import with_overrides
 
-SWEEP_KEYS = {"parameter", "values", "effects", "scenes"}
+SWEEP_KEYS = {"parameter", "values", "effects", "scenes", "animate"}
 
 
 @dataclass(frozen=True)
@@ -31,6 +35,7 @@ class Sweep:
     values: tuple
     effects: tuple[str, ...]
     scenes: tuple[str, ...]
+    animate: bool = False  # each point also scored in time over the study's animation
 
 
 def parse_sweep(table, i, scenes, effects, overrides, source, fail) -> Sweep:
@@ -60,4 +65,5 @@ def parse_sweep(table, i, scenes, effects, overrides, source, fail) -> Sweep:
             except SceneError as error:
                 fail(f"{key}.values[{j}]", f"{parameter} = {value!r} in scene {label}: "
                                            f"{error.message}")
-    return Sweep(parameter, tuple(values), tuple(sweep_effects), tuple(sweep_scenes))
+    animate = typed(table.get("animate", False), bool, f"{key}.animate", fail)
+    return Sweep(parameter, tuple(values), tuple(sweep_effects), tuple(sweep_scenes), animate)

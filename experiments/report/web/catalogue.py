@@ -4,8 +4,9 @@ sweep point, and one per scene's error budget, each with its images and scores.
 A ``Comparison`` holds the real-time images (``Entry``: one per variant or preset, seed first,
 in the results' order; each with the rows of its scores) and the reference they are compared
 with (seed 0's render, the one every study figure shows). An entry whose render is not in the
-cache (a failed render) is left out and named in ``missing``. ``page_name`` is the file of its
-page under ``OUT/report/pages/``.
+cache (a failed render) is left out and named in ``missing``; rows that name no render (an
+animation's temporal scores) show no image, but their scores stay beside the entry's.
+``page_name`` is the file of its page under ``OUT/report/pages/``.
 
 Example::
 
@@ -88,7 +89,10 @@ def comparisons(table: pd.DataFrame, cache_dir: Path) -> list[Comparison]:
     for (scene, effect, parameter, value), rows in groups:
         comparison = Comparison(scene, effect, parameter, value)
         for variant, chosen in rows.groupby("variant", sort=False):
-            first = chosen.iloc[0]
+            rendered = chosen[chosen.realtime_hash.astype(str) != ""]
+            if rendered.empty:  # a temporal score names no single render: no image to show
+                continue
+            first = rendered.iloc[0]
             if has_renders(cache_dir, first.realtime_hash, first.reference_hash):
                 comparison.entries.append(Entry(variant, variant, first.realtime_hash,
                                                 first.reference_hash, chosen))

@@ -185,3 +185,27 @@ def test_population_points_link_to_their_scenes():
         links = set(re.findall(r'xlink:href="([^"]+)"', svg))
         scenes = set(pd.unique(chosen.population.scene))
         assert {f"pages/{s}--{effect}.html#image=seed" for s in scenes} <= links
+
+
+def test_an_animation_gets_a_page_per_frame_and_its_sweep_a_flicker_point(tmp_path):
+    from experiments.study import runner
+    from experiments.study.plan import make_plan
+    from experiments.study.study_file import study_from_dict
+    from tests.experiments.animation_fixtures import ANIMATED, BASE_MAP, fill_animated_cache
+    from tests.experiments.study_fixtures import VARIANTS
+
+    data = {**ANIMATED, "sweeps": [{"parameter": "realtime.caustic_map_size",
+                                    "values": [BASE_MAP // 4], "effects": ["fresnel"],
+                                    "animate": True}]}
+    study = study_from_dict(data, "animated.toml", known_variants=VARIANTS)
+    out = tmp_path / "out"
+    fill_animated_cache(make_plan(study, VARIANTS), out / "renders")
+    runner.run_study(study, out, show_progress=False, variants=VARIANTS)
+    summary = build_report(out)
+    assert summary.skipped == []
+    frames = sorted((summary.path / "pages").glob("pool--fresnel--water.time=*.html"))
+    assert len(frames) == 4
+    for page in frames:
+        assert '"missing":[]' in page.read_text()  # both variants shown on every frame
+    sweep = (summary.path / "sweeps" / "realtime.caustic_map_size.html").read_text()
+    assert "flicker" in sweep

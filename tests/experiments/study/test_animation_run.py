@@ -19,6 +19,7 @@ from experiments.study.results import COLUMNS, read_results
 from experiments.study.study_file import study_from_dict
 from tests.experiments.animation_fixtures import (
     ANIMATED,
+    BASE_MAP,
     BIAS,
     fill_animated_cache,
 )
@@ -119,3 +120,39 @@ def test_a_resumed_animation_renders_nothing_twice(animated, tmp_path, monkeypat
     assert len(flicker) == 2 and all(math.isfinite(s) for s in flicker.score)
     again = runner.run_study(study, out, workers=0, show_progress=False, variants=VARIANTS)
     assert again.renders_done == 0 and again.evaluations_done == 0
+
+
+def test_an_animated_sweep_gives_every_point_its_flicker_row(tmp_path):
+    sizes = [BASE_MAP // 4, BASE_MAP]
+    data = {**ANIMATED, "sweeps": [{"parameter": "realtime.caustic_map_size", "values": sizes,
+                                    "effects": ["fresnel"], "animate": True}]}
+    study = study_from_dict(data, "animated.toml", known_variants=VARIANTS)
+    plan = make_plan(study, VARIANTS)
+    temporal = [e for e in plan.evaluations if isinstance(e, TemporalEvaluation)]
+    points = {(e.parameter, e.value) for e in temporal}
+    assert points == {("animation", "scene+0.5s@8fps")} | {
+        ("realtime.caustic_map_size", str(size)) for size in sizes}
+    # a real-time key: the sweep's frames share the animation's reference renders
+    references = {key for e in temporal for frame in e.frames for key in frame.references}
+    assert len(references) == FRAMES * SEEDS
+    fill_animated_cache(plan, tmp_path / "out" / "renders")
+    table = runner.run_study(study, tmp_path / "out", show_progress=False,
+                             variants=VARIANTS).table
+    swept = table[(table.metric == FLICKER) & (table.parameter == "realtime.caustic_map_size")]
+    assert len(swept) == 2 * len(sizes) and swept.time.isna().all()
+    for size in sizes:
+        seed = swept[(swept.value == str(size)) & (swept.variant == "seed")].iloc[0]
+        true_error = 2.0 * FLICKER_AMPLITUDE * BASE_MAP / size
+        assert seed.debiased_ci_low <= true_error <= seed.debiased_ci_high, size
+    frames = table[table.time.notna()]
+    assert set(frames.parameter) == {"water.time"}  # the sweep's frames are not frame rows
+
+
+def test_an_animated_sweep_needs_the_animation(tmp_path):
+    from experiments.study.study_file import StudyError
+
+    data = {**ANIMATED, "sweeps": [{"parameter": "realtime.caustic_map_size", "values": [64],
+                                    "effects": ["fresnel"], "animate": True}]}
+    del data["animation"]
+    with pytest.raises(StudyError, match=r"sweeps\[0\]\.animate: needs the study's \[animation\]"):
+        study_from_dict(data, "animated.toml", known_variants=VARIANTS)
