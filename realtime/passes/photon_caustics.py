@@ -7,27 +7,37 @@ through the water (``photon_irradiance``, E / E_sun per unit area of the map's p
 Three draws: the solids' depth under the water level; one photon per vertex of a
 ``realtime.photon_grid``^2 grid over the pool, refracted at the displaced surface and marched
 through that depth to its receiver (one fragment per photon, ``photon_trace.frag.glsl``, which
-writes the photon buffer); the grid's triangles drawn at their
-receivers with additive blending, each spreading the flux it received over the area it covers
-(``photon_splat.frag.glsl``). A pipeline whose variants do not need the photon map has no such
-pass."""
+writes the photon buffer); the grid's quads drawn at their receivers with additive blending,
+each of their triangles spreading the flux it received over the area it covers. A quad is drawn
+as the texel-aligned box around it, and every texel of the box takes the share of each
+triangle's flux that overlaps it, computed exactly (``photon_splat.*.glsl``): triangles thinner
+than a texel, which gather where the refracted grid focuses and folds, then keep their light,
+where texel-centre sampling would drop it or multiply it. A pipeline whose variants do not
+need the photon map has no such pass."""
 
 from __future__ import annotations
 
 import numpy as np
 
-from realtime.gpu_scene import (
-    GL_PRIMITIVE_RESTART_FIXED_INDEX,
-    set_uniforms,
-    water_grid_vertices,
-)
+from realtime.gpu_scene import set_uniforms, water_grid_vertices
 from realtime.passes.base import SOLID_STAGES, Frame, Pass, depth_target, float_target
 from realtime.transforms import box_corners, sun_matrices
 from realtime.variants import pipeline_needs
 from scene.optics import refract
 
-SPLAT_ATTRIBUTES = ("in_receiver", "in_source", "in_flux")  # the photon buffer's 9 floats
+# Per photon, 8 floats: receiver (map texture coordinates) and source (m); flux (3) and found.
+PHOTON_FLOATS = 8
+SPLAT_ATTRIBUTES = ("in_place", "in_light")
 PHOTONS_BINDING, GRID_BINDING = 0, 1  # as photon_trace.frag.glsl declares them
+
+
+def grid_quads(resolution: int) -> np.ndarray:
+    """The corners of every quad of a ``resolution``^2 grid of (resolution + 1)^2 vertices,
+    row by row: a, b (a one row on), a + 1, b + 1, as one lines-adjacency primitive each."""
+    quads = np.arange(resolution * resolution)
+    a = quads // resolution * (resolution + 1) + quads % resolution
+    b = a + resolution + 1
+    return np.stack([a, b, a + 1, b + 1], -1).astype(np.int32).ravel()
 
 
 def photon_matrices(scene, n: int) -> dict:
@@ -69,10 +79,9 @@ class PhotonCausticsPass(Pass):
         irradiance.anisotropy = 16.0
         self.depth_fbo = frame.keep(ctx.framebuffer(depth_attachment=depth))
         self.map_fbo = frame.keep(ctx.framebuffer(color_attachments=[irradiance]))
-        xz, strips = water_grid_vertices(scene.pool, scene.realtime.photon_grid)
+        xz, _ = water_grid_vertices(scene.pool, scene.realtime.photon_grid)
         self.grid = frame.keep(ctx.buffer(xz.tobytes()))
-        self.strips = frame.keep(ctx.buffer(strips.tobytes()))
-        self.photons = frame.keep(ctx.buffer(reserve=len(xz) * 9 * 4))
+        self.photons = frame.keep(ctx.buffer(reserve=len(xz) * PHOTON_FLOATS * 4))
         self.depth_program = frame.program({"vertex_shader": SOLID_STAGES["vertex_shader"],
                                             "fragment_shader": "photon_depth.frag.glsl"})
         self.row_vertices = scene.realtime.photon_grid + 1
@@ -85,9 +94,11 @@ class PhotonCausticsPass(Pass):
         self.trace_fbo = frame.keep(ctx.framebuffer(color_attachments=[target]))
         self.trace_fbo.color_mask = (False, False, False, False)
         self.splat_program = frame.program({"vertex_shader": "photon_splat.vert.glsl",
+                                            "geometry_shader": "photon_splat.geom.glsl",
                                             "fragment_shader": "photon_splat.frag.glsl"})
+        self.quads = frame.keep(ctx.buffer(grid_quads(scene.realtime.photon_grid).tobytes()))
         self.splat_vao = frame.keep(ctx.vertex_array(
-            self.splat_program, [(self.photons, "3f 2f 4f", *SPLAT_ATTRIBUTES)], self.strips))
+            self.splat_program, [(self.photons, "4f 4f", *SPLAT_ATTRIBUTES)], self.quads))
 
     def run(self, frame: Frame) -> None:
         import moderngl
@@ -114,10 +125,9 @@ class PhotonCausticsPass(Pass):
         self.map_fbo.clear(0.0, 0.0, 0.0, 0.0)
         ctx.enable(moderngl.BLEND)
         ctx.blend_func = moderngl.ONE, moderngl.ONE
-        set_uniforms(self.splat_program, {"photon_texel_area": m["photon_texel_area"]})
-        ctx.enable_direct(GL_PRIMITIVE_RESTART_FIXED_INDEX)
-        self.splat_vao.render(moderngl.TRIANGLE_STRIP)
-        ctx.disable_direct(GL_PRIMITIVE_RESTART_FIXED_INDEX)
+        set_uniforms(self.splat_program, {"photon_texel_area": m["photon_texel_area"],
+                                          "photon_map_texels": m["photon_map_texels"]})
+        self.splat_vao.render(moderngl.LINES_ADJACENCY)
         ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA
         ctx.disable(moderngl.BLEND)
         # Receivers read the mean over their pixel's footprint (trilinear, anisotropic).

@@ -2,12 +2,13 @@
 // Area-ratio caustics, step 1: one photon per vertex of a grid over the pool, one fragment
 // per vertex of a (grid + 1)^2 viewport (fragments are shaded on every rasteriser thread),
 // written into the photon buffer the splat step draws. The vertex W is the displaced water
-// surface; sunlight refracts there by Snell's law, keeps the exact Fresnel transmission 1 - F and is absorbed by exp(-sigma_a l) along the
-// refracted path of length l to its receiver R, the first solid the refracted ray meets. R is
-// found by marching the ray through the photon depth map (solids under water, seen along the
-// still water's refracted direction, which the refracted rays stay close to), then bisecting
-// the step that passes behind the stored surface and interpolating the last step linearly
-// (exact on a plane). The splat step draws the grid's triangles at their receivers.
+// surface; sunlight refracts there by Snell's law, keeps the exact Fresnel transmission 1 - F
+// and is absorbed by exp(-sigma_a l) along the refracted path of length l to its receiver R,
+// the first solid the refracted ray meets. R is found by marching the ray through the photon
+// depth map (solids under water, seen along the still water's refracted direction, which the
+// refracted rays stay close to), then bisecting the step that passes behind the stored surface
+// and interpolating the last step linearly (exact on a plane). The splat step draws the grid's
+// quads at their receivers.
 #include "lib/waves.glsl"
 #include "lib/optics.glsl"
 #include "lib/shadow_lookup.glsl"
@@ -17,10 +18,10 @@ uniform vec3 sun_dir;  // towards the sun, unit
 uniform float water_ior;
 uniform vec3 water_absorption;  // sigma_a per channel (1/m)
 uniform int photon_map_texels;
-// Per photon, 9 floats: R in the photon map (texture coordinates and depth); W on a plane
+// Per photon, two vec4: R in the photon map (texture coordinates) and W on a plane
 // perpendicular to the sun (m), where the photon started; (1 - F) exp(-sigma_a l) x sun
 // visibility at W, per channel, and 1 if R was found.
-layout(std430, binding = 0) writeonly buffer Photons { float photons[]; };
+layout(std430, binding = 0) writeonly buffer Photons { vec4 photons[]; };
 layout(std430, binding = 1) readonly buffer PhotonGrid { vec2 grid_xz[]; };
 uniform int grid_row_vertices;  // photon_grid + 1
 
@@ -81,7 +82,6 @@ void main() {
     float lit = shadow_filtered(w, 0);  // the sun reaches W (the shadow map holds no water)
     vec3 receiver = c0 + s_hit * dc;
     vec4 flux = vec4(transmitted * lit * absorbed * found, found);
-    float record[9] = float[9](receiver.x, receiver.y, receiver.z, source.x, source.y,
-                               flux.x, flux.y, flux.z, flux.w);
-    for (int k = 0; k < 9; ++k) photons[9 * index + k] = record[k];
+    photons[2 * index] = vec4(receiver.xy, source);
+    photons[2 * index + 1] = flux;
 }
