@@ -2,11 +2,13 @@
 
 Per scene, one row per configuration (``experiments.study.budget``): the upgrades (seed, each effect
 alone at its best variant, everything at best) with the warm frame time and its ratio to the
-seed's, then the oracle rows (the seed with one reference term, or all four), then the noise
-floor. Every non-seed cell carries, in parentheses, its fall in error against the seed
-(positive: closer to the reference; for SSIM, the rise). ``*`` marks a score within the
-reference's noise floor. The Markdown names, per scene, the term whose oracle lowers FLIP the
-most: the largest error source. The figure is a bar chart of composite FLIP per configuration.
+seed's, then the seed's oracle rows (the seed with one reference term, or all four), then best's
+(``best+oracle:...``, the same on the best render), then the noise floor. Every cell but a
+baseline's carries, in parentheses, its fall in error against its baseline (``seed``,
+``oracle:none`` or ``best+oracle:none``; positive: closer to the reference; for SSIM, the rise).
+``*`` marks a score within the reference's noise floor. The Markdown names, per scene, the term
+whose oracle lowers FLIP the most, once for the seed and once for best: the largest error
+source of each. The figure is a bar chart of composite FLIP per configuration.
 A scene whose budget a failed render left out (``experiments.runs.failures``) is listed as
 ``failed`` in both tables and named under the figure.
 
@@ -32,20 +34,33 @@ from experiments.report.tables import (
     interval_columns,
 )
 from experiments.runs.failures import FAILED_MARK
-from experiments.study.budget import ALL, NONE, ORACLE, SEED, UPGRADE, read_budget
+from experiments.study.budget import SEED, UPGRADE, read_budget
+from experiments.study.budget_oracle import (
+    AGGREGATES,
+    ALL,
+    BASES,
+    BEST_ORACLE,
+    ORACLE,
+    baseline,
+    oracle_configuration,
+    term_of,
+)
 from scene.files import write_text
 
 COLUMNS = (("ssim", "SSIM"), ("flip", "FLIP"), ("ciede2000", "CIEDE2000"))
 PRIMARY = "flip"
-BASELINES = (SEED, f"oracle:{NONE}")  # the rows the falls are measured from
-NOTE = ("In parentheses: the fall in error against seed (upgrades) or oracle:none (oracle "
-        "rows); positive: closer to the reference (for SSIM, the rise). " + UNRESOLVED_MARK
+BASELINES = (SEED, baseline(ORACLE), baseline(BEST_ORACLE))  # the rows falls start from
+NOTE = ("In parentheses: the fall in error against seed (upgrades), oracle:none (the seed's "
+        "oracle rows) or best+oracle:none (best's); positive: closer to the reference (for "
+        "SSIM, the rise). " + UNRESOLVED_MARK
         + " marks a score whose interval does not lie beyond the noise floor's. "
         + INTERVAL_NOTE + " ms: median warm "
         "frame time; x seed: its ratio to the seed's. oracle:none is the seed's composite "
         "recomputed by the composite twin (equal to seed); oracle:TERM takes TERM from the "
         "reference on the pixels where both renderers see water; oracle:all takes all four, "
-        "and what error remains is the composite formula's own.")
+        "and what error remains is the composite formula's own. best+oracle:none, "
+        "best+oracle:TERM and best+oracle:all are the same on the best render, with best's "
+        "composite and absorption variants (best+oracle:none equals best).")
 
 
 FAILED_NOTE = (f"{FAILED_MARK}: the budget of this scene was not computed, a render it needs "
@@ -105,42 +120,54 @@ def scene_rows(table: pd.DataFrame, scene: str) -> list[dict]:
     return result
 
 
-def single_terms(table: pd.DataFrame, scene: str, metric: str) -> pd.DataFrame:
-    """The oracle rows of one term each (not none, not all) of ``scene`` and ``metric``."""
-    return table[(table.scene == scene) & (table.metric == metric) & (table.kind == ORACLE)
-                 & ~table.configuration.isin([f"oracle:{NONE}", f"oracle:{ALL}"])]
+def single_terms(table: pd.DataFrame, scene: str, metric: str, kind: str = ORACLE
+                 ) -> pd.DataFrame:
+    """The oracle rows of ``kind`` of one term each (not none, not all) of ``scene`` and
+    ``metric``."""
+    return table[(table.scene == scene) & (table.metric == metric) & (table.kind == kind)
+                 & ~table.configuration.isin(AGGREGATES)]
 
 
-def largest_source(table: pd.DataFrame, scene: str, metric: str = PRIMARY) -> str:
-    """Which term's oracle lowers ``metric`` the most on ``scene``, in words."""
-    rows = table[(table.scene == scene) & (table.metric == metric)]
-    singles = single_terms(table, scene, metric)
-    start = rows[rows.configuration == f"oracle:{NONE}"]
-    together = rows[rows.configuration == f"oracle:{ALL}"]
+def largest_source(table: pd.DataFrame, scene: str, metric: str = PRIMARY,
+                   kind: str = ORACLE) -> str:
+    """Which term's oracle of ``kind`` (the seed's, or best's) lowers ``metric`` the most on
+    ``scene``, in words."""
+    base = BASES[kind]
+    whose = "the seed's" if base == SEED else f"{base}'s"
+    rows = table[(table.scene == scene) & (table.metric == metric) & (table.kind == kind)]
+    singles = single_terms(table, scene, metric, kind)
+    start = rows[rows.configuration == baseline(kind)]
+    together = rows[rows.configuration == oracle_configuration(kind, ALL)]
     if singles.empty or start.empty:
-        return f"**{scene}**: no oracle rows."
+        return f"**{scene}**: no oracle rows on {base}."
     top = singles.loc[singles.fall.idxmax()]
-    term = top.configuration.split(":", 1)[1]
+    term = term_of(top.configuration)
     name = metric.upper()
     if top.fall <= 0:
-        text = f"**{scene}**: no single reference term lowers composite {name}"
+        text = f"**{scene}**: no single reference term lowers {whose} composite {name}"
     else:
-        text = (f"**{scene}**: the largest error source is **{term}**: the reference's {term} "
-                f"lowers composite {name} from {start.score.iloc[0]:.4g} to {top.score:.4g}")
+        text = (f"**{scene}**: {whose} largest error source is **{term}**: the reference's "
+                f"{term} lowers {whose} composite {name} from {start.score.iloc[0]:.4g} to "
+                f"{top.score:.4g}")
     if not together.empty:
         text += (f"; all four terms together give {together.score.iloc[0]:.4g}, the error of "
-                 f"the composite formula itself (noise floor "
+                 f"{whose} composite formula itself (noise floor "
                  f"{together.noise_floor.iloc[0]:.4g})")
     others = []
     for other, label in COLUMNS:
-        chosen = single_terms(table, scene, other)
+        chosen = single_terms(table, scene, other, kind)
         if other != metric and not chosen.empty:
             best = chosen.loc[chosen.fall.idxmax()]
-            others.append(f"{label} {best.configuration.split(':', 1)[1]}" if best.fall > 0
+            others.append(f"{label} {term_of(best.configuration)}" if best.fall > 0
                           else f"{label} none")
     if others:
         text += f". Largest by the other metrics: {', '.join(others)}"
     return text + "."
+
+
+def largest_sources(table: pd.DataFrame, scene: str) -> list[str]:
+    """The largest-source sentence of the seed and of best, in that order."""
+    return [largest_source(table, scene, kind=kind) for kind in BASES]
 
 
 def to_markdown(table: pd.DataFrame, failed=()) -> str:
@@ -149,8 +176,10 @@ def to_markdown(table: pd.DataFrame, failed=()) -> str:
         if scene in failed:
             lines += [f"## {scene}", "", f"{FAILED_MARK} (see the note below).", ""]
             continue
-        lines += [f"## {scene}", "", largest_source(table, scene), "",
-                  "| configuration | " + " | ".join(label for _, label in COLUMNS)
+        lines.append(f"## {scene}")
+        for sentence in largest_sources(table, scene):
+            lines += ["", sentence]
+        lines += ["", "| configuration | " + " | ".join(label for _, label in COLUMNS)
                   + " | ms | x seed |", "|---" * (len(COLUMNS) + 3) + "|"]
         for row in scene_rows(table, scene):
             cells = [row["configuration"]] + [row[m] for m, _ in COLUMNS]
@@ -198,7 +227,7 @@ def bar_figure(table: pd.DataFrame, metric: str = PRIMARY, failed=()):
     count = max(len(set(chosen[chosen.scene == s].configuration)) for s in scenes)
     figure, axes = plt.subplots(len(scenes), 1, figsize=(5.0, 0.5 + 0.22 * count * len(scenes)
                                                          + 0.4 * len(scenes)), squeeze=False)
-    colours = {UPGRADE: "tab:blue", ORACLE: "tab:orange"}
+    colours = {UPGRADE: "tab:blue", ORACLE: "tab:orange", BEST_ORACLE: "tab:purple"}
     for ax, scene in zip(axes[:, 0], scenes):
         rows = chosen[chosen.scene == scene].drop_duplicates("configuration")
         y = range(len(rows))

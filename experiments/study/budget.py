@@ -1,6 +1,6 @@
 """The error budget of a scene: which effect costs the composite the most, and what fixing it buys.
 
-Two kinds of rows, per scene of a study with ``budget = true``, at the scene's own values:
+Three kinds of rows, per scene of a study with ``budget = true``, at the scene's own values:
 
 - ``upgrade``: the composite error (SSIM, FLIP, CIEDE2000 of the real-time final image, the mean
   over the reference seeds) of the configurations ``seed`` (every effect seed),
@@ -14,16 +14,18 @@ Two kinds of rows, per scene of a study with ``budget = true``, at the scene's o
 - ``oracle``: the seed's composite recomputed by the composite twin (``oracle:none``, which
   equals the seed's final image where the twin is exact), and with one water-surface term
   (``oracle:fresnel``, ``oracle:reflection``, ``oracle:refraction``, ``oracle:absorption``) or
-  all four (``oracle:all``) taken from the reference (``experiments.measure.oracle``). Scored
-  against seed k, the reference terms come from the next seed, k + 1 (cyclically), so that
-  their noise is independent of the image they are scored against.
+  all four (``oracle:all``) taken from the reference (``experiments.study.budget_oracle``).
+- ``best_oracle``: the same on the ``best`` render, with best's composite and absorption
+  variants (``best+oracle:none``, which equals ``best`` where the twin is exact,
+  ``best+oracle:<term>``, ``best+oracle:all``): which term of best's composite costs it the
+  most. Both oracle kinds come from renders the budget makes anyway: no render of their own.
 
 Every row has ``score`` with its 95% interval over the seeds (``ci_low``, ``ci_high``,
 ``seed_scores``), ``noise_floor`` over the pairs of seeds with its interval and
 ``noise_floor_exact`` (``experiments.measure.seed_scores``), ``resolved``
-(``experiments.measure.flags``), and ``fall``: how much lower the error is than the seed's
+(``experiments.measure.flags``), and ``fall``: how much lower the error is than the baseline's
 (SSIM: how much higher), in the metric's units; positive means better. Upgrades fall from
-``seed``, oracle rows from ``oracle:none``.
+``seed``, oracle rows from ``oracle:none``, best's oracle rows from ``best+oracle:none``.
 
 Rows of a scene are written atomically to ``OUT/budget_rows/<key>.json`` when computed (a
 re-run reuses them); ``OUT/budget.parquet`` and ``OUT/budget.csv`` hold the rows of the
@@ -37,17 +39,29 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
 import pandas as pd
 
 from experiments.measure import composite_twin, effects, metrics, oracle, seed_scores
-from experiments.measure.effects import EFFECTS, compare, load_buffers
+from experiments.measure.effects import EFFECTS, load_buffers
 from experiments.measure.flags import is_resolved
 from experiments.measure.metrics import METRICS
-from experiments.measure.oracle import BUFFERS, TERMS, improvement, oracle_composite
-from experiments.measure.seed_scores import SeedScore, floors_over_seeds, scores_over_seeds
-from experiments.measure.seed_statistics import format_values, mean_interval
+from experiments.measure.oracle import BUFFERS, improvement
+from experiments.measure.seed_scores import floors_over_seeds, scores_over_seeds
+from experiments.measure.seed_statistics import format_values
 from experiments.runs.cache import content_key, modules_version, render_dir, render_spec
+from experiments.study import budget_oracle
+from experiments.study.budget_oracle import (  # noqa: F401 (the budget's names, read by reports)
+    ALL,
+    BASES,
+    BEST_ORACLE,
+    BEST_ORACLES,
+    METRICS_SHOWN,
+    NONE,
+    ORACLE,
+    ORACLES,
+    kind_scores,
+    twin_problem,
+)
 from experiments.study.knobs import overrides_of
 from experiments.study.results import as_flags, as_text, package_versions, write_table
 from experiments.study.tuning import TUNED_VARIANT
@@ -56,12 +70,8 @@ from scene.errors import UserError
 from scene.files import read_json, write_json
 from scene.loading import with_overrides
 
-METRICS_SHOWN = ("ssim", "flip", "ciede2000")
-UPGRADE, ORACLE = "upgrade", "oracle"
-SEED, BEST, NONE, ALL = "seed", "best", "none", "all"
-ORACLE_TERMS = {f"oracle:{NONE}": (), **{f"oracle:{term}": (term,) for term in TERMS},
-                f"oracle:{ALL}": TERMS}  # configuration -> the terms taken from the reference
-ORACLES = tuple(ORACLE_TERMS)
+UPGRADE = "upgrade"
+SEED, BEST = "seed", "best"
 COLUMNS = ("study", "scene", "kind", "configuration", "variants", "metric", "score",
            "ci_low", "ci_high", "seed_scores", "noise_floor", "noise_floor_ci_low",
            "noise_floor_ci_high", "noise_floor_exact", "resolved", "higher_is_better", "fall",
@@ -70,7 +80,8 @@ COLUMNS = ("study", "scene", "kind", "configuration", "variants", "metric", "sco
 
 
 class BudgetError(UserError):
-    """A budget that cannot be planned (the ``best`` preset names an unknown variant)."""
+    """A budget that cannot be planned (the ``best`` preset names an unknown variant, or one
+    whose composite twin is missing)."""
 
 
 @dataclass(frozen=True)
@@ -95,6 +106,9 @@ def best_variants(known_variants: dict[str, list[str]]) -> dict[str, str]:
         if name not in known_variants[effect]:
             raise BudgetError(f"the best preset names {effect}={name}, which is not a variant "
                               f"(variants: {', '.join(known_variants[effect])})")
+    problem = twin_problem(best)
+    if problem:  # best's oracle rows recompute its composite
+        raise BudgetError(f"the best preset's oracle rows need the composite twin: {problem}")
     return best
 
 
@@ -136,8 +150,8 @@ def budget_job(study, label: str, scene, size, refs: list[str], add,
 
 def code_version() -> str:
     """Hash of the code that computes budget rows, so that a change recomputes them."""
-    return modules_version(sys.modules[__name__], oracle, composite_twin, metrics, effects,
-                           seed_scores)
+    return modules_version(sys.modules[__name__], budget_oracle, oracle, composite_twin,
+                           metrics, effects, seed_scores)
 
 
 def warm_ms(meta: dict) -> float:
@@ -183,31 +197,16 @@ def budget_rows(job: BudgetJob, renders: dict[str, dict], cache_dir) -> list[dic
         variants = {e: v for e, v in renders[key]["options"]["variants"].items() if v != SEED}
         rows += rows_of(UPGRADE, name, variants, upgrade_scores[name], upgrade_scores[SEED],
                         warm_ms(meta), seed_ms, key)
-    realtime = load_buffers(directory[seed_key], BUFFERS)
-    oracle = {configuration: oracle_scores(realtime, references, names, job.water_colour,
-                                           job.ior)
-              for configuration, names in ORACLE_TERMS.items()}
-    for configuration, scores in oracle.items():
-        rows += rows_of(ORACLE, configuration, {}, scores, oracle[f"oracle:{NONE}"],
-                        float("nan"), seed_ms, seed_key)
+    for kind, base in BASES.items():  # the oracle rows of the seed and of best
+        key = dict(job.configurations)[base]
+        variants = renders[key]["options"]["variants"]
+        scores = kind_scores(kind, load_buffers(directory[key], BUFFERS), references,
+                             job.water_colour, ior=job.ior, variants=variants)
+        shown = {e: v for e, v in variants.items() if v != SEED}
+        for configuration, score in scores.items():
+            rows += rows_of(kind, configuration, shown, score,
+                            scores[budget_oracle.baseline(kind)], float("nan"), seed_ms, key)
     return rows
-
-
-def oracle_scores(realtime: dict, references: list[dict], names, water_colour, ior: float
-                  ) -> dict[str, SeedScore]:
-    """Composite scores of the seed with ``names`` terms from the reference: against seed k,
-    with the terms of seed k + 1 (cyclically), the mean and interval over k."""
-    per_seed = []
-    for k, reference in enumerate(references):
-        terms_from = references[(k + 1) % len(references)]
-        image = oracle_composite(realtime, terms_from, names, water_colour, ior=ior)
-        per_seed.append(compare(EFFECTS["composite"], {"final": image.astype(np.float32)},
-                                reference, METRICS_SHOWN))
-    out = {}
-    for metric in METRICS_SHOWN:
-        values = tuple(float(s[metric]) for s in per_seed)
-        out[metric] = SeedScore(values, *mean_interval(values))
-    return out
 
 
 def rows_path(out_dir, key: str) -> Path:

@@ -111,7 +111,8 @@ def test_error_budget_of_the_smoke_scene(smoke, tmp_path):
     """The error budget from the smoke study's cache (only the `best` variants render anew).
     With all four reference terms the seed's composite gains SSIM; FLIP and CIEDE2000 need not
     fall, since the composite formula itself lacks the 1/eta^2 of the transmitted radiance.
-    The twin's own seed equals the real-time final image; a re-run reuses the rows."""
+    The twin's own seed equals the real-time final image, and so does its recomputation of
+    best (best's composite and absorption variants); a re-run reuses the rows."""
     from experiments.report.figures import make_figures
     from experiments.study import budget
 
@@ -127,6 +128,8 @@ def test_error_budget_of_the_smoke_scene(smoke, tmp_path):
     for metric in budget.METRICS_SHOWN:
         assert scores["oracle:none", metric] == pytest.approx(scores["seed", metric], rel=1e-3,
                                                               abs=1e-4), metric
+        assert scores["best+oracle:none", metric] == pytest.approx(
+            scores["best", metric], rel=1e-3, abs=1e-4), metric
     again = run_study(study, out, cache_dir=smoke / "renders", show_progress=False)
     assert again.budgets_done == 0 and again.renders_done == 0
     make_figures(out)

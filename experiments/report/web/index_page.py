@@ -6,7 +6,9 @@ cell text as ``paper.md``; each cell links to the comparison page of its scene a
 opened at its configuration's image, and carries the raw numbers it shows (``data-score``,
 ``data-floor``, ``data-metric``, ``data-variant``) so that a test can hold them to
 ``results.csv``. ``budget_html(budget, pages)`` draws each scene's error budget
-(``experiments.report.budget_figures.scene_rows``) with a link to the scene's budget page.
+(``experiments.report.budget_figures.scene_rows``: upgrades, the seed's oracle rows, best's)
+under the largest-source sentences of the seed and of best, with a link to the scene's budget
+page.
 ``pages`` maps a (scene, effect) pair, or (scene, "budget"), to the page's file name; a cell
 without a page (its renders are not in the cache) is plain text.
 
@@ -26,7 +28,7 @@ import pandas as pd
 
 from experiments.report.budget_figures import COLUMNS as BUDGET_COLUMNS
 from experiments.report.budget_figures import NOTE as BUDGET_NOTE
-from experiments.report.budget_figures import largest_source, scene_rows
+from experiments.report.budget_figures import largest_sources, scene_rows
 from experiments.report.paper_table import caption, direction_arrow, grid_rows
 from experiments.report.tables import format_floor, format_score, metric_label
 from experiments.runs.failures import FAILED_MARK
@@ -94,8 +96,9 @@ def budget_html(budget: pd.DataFrame | None, pages: dict) -> str:
         if page:
             title = f'<a href="{escape(page_link(page))}">{title}</a>'
         header = "".join(f"<th>{escape(label)}</th>" for _, label in BUDGET_COLUMNS)
-        parts += [f"<h3>{title}</h3>", f"<p>{escape(largest_source(budget, scene))}</p>",
-                  f'<table class="numbers budget" data-scene="{escape(scene)}">',
+        parts.append(f"<h3>{title}</h3>")
+        parts += [f"<p>{escape(sentence)}</p>" for sentence in largest_sources(budget, scene)]
+        parts += [f'<table class="numbers budget" data-scene="{escape(scene)}">',
                   f"<thead><tr><th>configuration</th>{header}<th>ms</th><th>x seed</th>"
                   "</tr></thead><tbody>"]
         for row in scene_rows(budget, scene):

@@ -74,7 +74,9 @@ def test_budget_rows_cover_every_configuration_and_metric(finished):
     upgrades = table[table.kind == "upgrade"]
     assert set(upgrades.configuration) == {"seed", "best"} | {f"{e}={v}" for e, v in BEST.items()}
     assert set(table[table.kind == "oracle"].configuration) == set(budget.ORACLES)
-    assert len(table) == (len(BEST) + 2 + len(budget.ORACLES)) * len(budget.METRICS_SHOWN)
+    assert set(table[table.kind == "best_oracle"].configuration) == set(budget.BEST_ORACLES)
+    assert len(table) == ((len(BEST) + 2 + len(budget.ORACLES) + len(budget.BEST_ORACLES))
+                          * len(budget.METRICS_SHOWN))
     assert (upgrades.ratio_to_seed == 1.0).all()  # the known renders all take 12.5 ms
     seed = table[table.configuration == "seed"]
     assert (seed.fall == 0.0).all()
@@ -100,8 +102,8 @@ def test_budget_table_and_figure(finished):
     markdown = (figures / "budget.md").read_text()
     latex = (figures / "budget.tex").read_text()
     assert "**pool**: " in markdown and r"\toprule" in latex
-    for configuration in ["seed", "best", *budget.ORACLES] + [f"{e}={v}"
-                                                              for e, v in BEST.items()]:
+    for configuration in (["seed", "best", *budget.ORACLES, *budget.BEST_ORACLES]
+                          + [f"{e}={v}" for e, v in BEST.items()]):
         assert f"| {configuration} |" in markdown, configuration
         tex = configuration.replace("_", r"\_").replace("=", " = ").replace(":", ": ")
         assert tex in latex, configuration
