@@ -4,7 +4,9 @@
   [--dry-run]``: STUDY is a shipped study's name (smoke, default, paper) or a TOML file. Before
   it renders it prints how many renders are missing and about how long they take, from the
   wall times of the renders already cached (``experiments.runs.estimate``), and for a study
-  with a ``[population]`` its size and how many invalid points were redrawn; ``--dry-run``
+  with a ``[population]`` its size and how many invalid points were redrawn (for an
+  ``[animation]`` its frames and references, and where ColorVideoVDP cannot run one line
+  saying its JOD rows are left out and how to install the extra); ``--dry-run``
   prints that and stops, writing nothing. Its last lines name every (scene, effect, variant, metric)
   whose score is worse than the seed's beyond the noise floor (``experiments.measure.flags``), one
   line each, then every render that failed with the command that makes it again
@@ -28,6 +30,7 @@ from pathlib import Path
 import typer
 
 from experiments.measure import thresholds as th
+from experiments.measure import video_metric
 from experiments.measure.flags import flag_lines
 from experiments.report.figures import make_figures
 from experiments.runs import failures
@@ -113,9 +116,16 @@ def _report_failures(out: Path, summary) -> None:
 
 
 def _echo_animation(spec) -> None:
-    """Say what an ``[animation]`` renders, frames and seeds (before anything renders)."""
-    if getattr(spec, "animation", None) is not None:
-        typer.echo(animation_line(spec.animation, spec.scenes, spec.quality, len(spec.seeds)))
+    """Say what an ``[animation]`` renders, frames and seeds (before anything renders), and
+    why its JOD rows are left out where ColorVideoVDP cannot run."""
+    animation = getattr(spec, "animation", None)
+    if animation is None:
+        return
+    typer.echo(animation_line(animation, spec.scenes, spec.quality, len(spec.seeds)))
+    videos = [e for e in animation.effects if e in video_metric.VIDEO_EFFECTS]
+    reason = video_metric.video_metric_unusable() if videos else None
+    if reason is not None:
+        typer.echo(f"the JOD rows of {', '.join(videos)} are left out: {reason}")
 
 
 def _echo_retries(out: Path, needed) -> None:

@@ -1,4 +1,8 @@
-"""`waterbench video SCENE --out demo.mp4`: the demonstration video (``viewer.video``).
+"""`waterbench video SCENE --out demo.mp4`: the demonstration video (``viewer.video``); and
+`waterbench video --compare STUDY_OUT --out F.mp4`: a study's animation as real-time |
+reference | error map (``waterbench.video_compare``), with ``--scene``, ``--effect``,
+``--variant`` and ``--fps`` (default the animation's); the walk-through's other options do
+not apply to it.
 
 Options: ``--size WxH`` (even; default 640x360), ``--fps`` (default 24), ``--seconds``
 (default 45), ``--segments name,name`` (default all, see ``viewer.segments``), ``--set
@@ -13,6 +17,7 @@ Example::
     waterbench video pool --out demo.mp4
     waterbench video pool --out short.mp4 --size 320x180 --fps 12 --seconds 8 \\
         --segments waves,fresnel,shadows --set realtime.shadow_map_size=1024
+    waterbench video --compare results/animation --scene pond --effect caustics --out pond.mp4
 """
 
 from __future__ import annotations
@@ -38,6 +43,7 @@ from viewer.video import (
 )
 from waterbench.options import parse_size
 from waterbench.overrides import apply_sets, set_option
+from waterbench.video_compare import compare_video
 
 app = typer.Typer()  # its one command joins the top level: `waterbench video`
 
@@ -58,11 +64,23 @@ def positive_number(text: str, option: str) -> float:
 
 @app.command("video")
 def video(
-    scene: str = typer.Argument(..., help="shipped scene name or TOML file"),
+    scene: str = typer.Argument(None, help="shipped scene name or TOML file (the "
+                                           "walk-through; not with --compare)"),
     out: Path = typer.Option(..., "--out", help="MP4 file to write"),
+    compare: Path = typer.Option(None, "--compare", metavar="STUDY_OUT",
+                                 help="a study output with an animation: its cached frames "
+                                      "as real-time | reference | error"),
+    compare_scene: str = typer.Option(None, "--scene",
+                                      help="--compare: the animated scene (default the first)"),
+    effect: str = typer.Option(None, "--effect",
+                               help="--compare: the effect shown (default composite)"),
+    variant: str = typer.Option(None, "--variant",
+                                help="--compare: the variant shown (default seed)"),
     size: str = typer.Option("x".join(map(str, DEFAULT_SIZE)), "--size",
                              help="WxH, both even"),
-    fps: str = typer.Option(f"{DEFAULT_FPS:g}", "--fps", help="frames per second"),
+    fps: str = typer.Option(None, "--fps",
+                            help=f"frames per second (default {DEFAULT_FPS:g}; with "
+                                 "--compare the animation's)"),
     seconds: str = typer.Option(f"{DEFAULT_SECONDS:g}", "--seconds",
                                 help="length of the video (s)"),
     segments: str = typer.Option(None, "--segments", metavar="NAME,NAME",
@@ -77,9 +95,24 @@ def video(
                                help="render cache of the reference frames"),
     progress: bool = typer.Option(True, "--progress/--no-progress"),
 ) -> None:
-    """Render the walk-through of the real-time techniques as an H.264 MP4."""
+    """Render the walk-through of the real-time techniques as an H.264 MP4 (or, with
+    --compare, a study's animation as real-time | reference | error)."""
+    if compare is not None:
+        if scene is not None:
+            raise VideoOptionError(f"give a SCENE or --compare, not both (got {scene!r} and "
+                                   f"--compare {compare})")
+        compare_video(compare, out, compare_scene, effect, variant,
+                      None if fps is None else positive_number(fps, "--fps"), progress)
+        return
+    for name, given in (("--scene", compare_scene), ("--effect", effect),
+                        ("--variant", variant)):
+        if given is not None:
+            raise VideoOptionError(f"{name} needs --compare STUDY_OUT (the walk-through takes "
+                                   "its scene as the argument SCENE)")
+    if scene is None:
+        raise VideoOptionError("give a SCENE to film, or --compare STUDY_OUT")
     chosen_size = check_video_size(parse_size(size))
-    rate = positive_number(fps, "--fps")
+    rate = positive_number(f"{DEFAULT_FPS:g}" if fps is None else fps, "--fps")
     length = positive_number(seconds, "--seconds")
     if not reference_frames.isdigit() or int(reference_frames) < 1:
         raise VideoOptionError(f"--reference-frames must be a positive integer, got "

@@ -23,6 +23,8 @@ The error scale:
   between two reference seeds, the error that noise alone makes;
 - SSIM: 1 - SSIM (the floor 1 - SSIM between the seeds);
 - PSNR: the mean-square error it stands for, 10^(-PSNR/10) (peak 1; an infinite PSNR is 0).
+- JOD (ColorVideoVDP, ``experiments.measure.video_metric``): 10 - JOD, the JODs below
+  identical videos.
 
 A NaN score or floor, a seed row that is missing, and every ``seed`` row give ``False``. Other
 metrics where higher is better have no error scale here and are never flagged.
@@ -59,6 +61,8 @@ def error_scale(metric: str, values) -> np.ndarray:
     if metric == "psnr":
         with np.errstate(over="ignore"):
             return np.power(10.0, -values / 10.0)
+    if metric == "jod":  # the best value, 10, is that of identical videos
+        return METRICS[metric].valid[1] - values
     info = METRICS.get(metric)
     if info is None or info.higher_is_better:
         return np.full(values.shape, np.nan)

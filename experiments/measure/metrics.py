@@ -57,6 +57,9 @@ METRICS = {m.name: m for m in (
     # of an animation, not of one frame pair: experiments.measure.temporal computes it
     MetricInfo("flicker", False, "", "RMS error of the frame-to-frame difference under the "
                                      "mask (temporal)"),
+    # of an animation too: experiments.measure.video_metric (ColorVideoVDP), 10 = identical
+    MetricInfo("jod", True, "", "ColorVideoVDP quality of the tone-mapped frame sequence "
+                                "(temporal)", (-math.inf, 10.0)),
 )}
 
 

@@ -11,7 +11,9 @@ effect's still-frame score beside its temporal (flicker) score.
   the flicker score with its interval, its floor and its debiased value
   (``experiments.measure.temporal``); ``*`` marks a score not resolved beyond its floor and
   ``†`` a variant worse than the seed (``experiments.measure.flags``); ``failed``: a render
-  that the cell needs failed.
+  that the cell needs failed. Where the results hold ``jod`` rows (ColorVideoVDP,
+  ``experiments.measure.video_metric``), two more columns: the JOD with its interval and its
+  floor between reference seeds (``n/a`` on the scalar maps, which it does not compare).
 
 ``without_animation(table, missing)`` gives the rows and failed cells that are not the
 animation's, for the sweep figures.
@@ -31,6 +33,7 @@ import pandas as pd
 from experiments.measure import flags
 from experiments.measure.effects import EFFECTS
 from experiments.measure.temporal import FLICKER
+from experiments.measure.video_metric import JOD
 from experiments.report.figure_files import save_figure
 from experiments.report.sweep_figures import band_limit, panels
 from experiments.report.tables import (
@@ -49,6 +52,12 @@ from scene.files import write_text
 PANEL_COLUMNS = 3
 HEADER = ["scene", "effect", "variant", "still metric", "still (mean of frames)", "still floor",
           "frames resolved", "flicker", "flicker floor", "flicker debiased"]
+VIDEO_HEADER = ["JOD", "JOD floor"]  # where the results hold ColorVideoVDP's rows
+VIDEO_NOTE = ("JOD: ColorVideoVDP's quality of the tone-mapped frame sequence against each "
+              "reference seed's (10: identical, higher is better), the mean over the seeds "
+              f"{PLUS_MINUS} its 95% interval; its floor is the JOD between two reference seeds' "
+              f"sequences, and {UNRESOLVED_MARK} marks a JOD whose interval does not lie below "
+              "the floor's; n/a: a scalar map, which the video metric does not compare.")
 NOTE = (f"Still: the effect's primary metric averaged over the animation's frames, each frame "
         f"against its own reference seeds, with the mean noise floor and the frames whose score "
         f"is resolved beyond their floor. Flicker: the RMS error of the frame-to-frame "
@@ -88,6 +97,7 @@ def animation_figures(table: pd.DataFrame, figures_dir: Path,
         return []
     frames = frame_rows(table)
     temporal = table[(table.parameter == ANIMATION) & (table.metric == FLICKER)]
+    videos = table[(table.parameter == ANIMATION) & (table.metric == JOD)]
     gone = missing[missing.parameter.isin((TIME_KEY, ANIMATION))] if missing is not None \
         else None
     written = []
@@ -95,9 +105,11 @@ def animation_figures(table: pd.DataFrame, figures_dir: Path,
         written += save_figure(effect_figure(frames[frames.effect == effect],
                                              temporal[temporal.effect == effect], effect),
                                figures_dir / f"animation_{effect}")
-    table_rows = still_and_temporal(frames, temporal, gone)
-    for name, text in (("animation.md", to_markdown(table_rows)),
-                       ("animation.tex", to_latex(table_rows))):
+    with_videos = len(videos) or (gone is not None and (gone.metric == JOD).any())
+    table_rows = still_and_temporal(frames, temporal, gone, videos if with_videos else None)
+    header = HEADER + (VIDEO_HEADER if with_videos else [])
+    for name, text in (("animation.md", to_markdown(table_rows, header)),
+                       ("animation.tex", to_latex(table_rows, header))):
         write_text(figures_dir / name, text)
         written.append(figures_dir / name)
     return written
@@ -161,8 +173,10 @@ def _flicker_label(temporal: pd.DataFrame, scene: str, variant: str) -> str:
 
 
 def still_and_temporal(frames: pd.DataFrame, temporal: pd.DataFrame,
-                       missing: pd.DataFrame | None = None) -> list[list[str]]:
-    """The table's rows (``HEADER``): one per scene, effect and variant animated."""
+                       missing: pd.DataFrame | None = None,
+                       videos: pd.DataFrame | None = None) -> list[list[str]]:
+    """The table's rows (``HEADER``, then ``VIDEO_HEADER`` with ``videos``, the ``jod``
+    rows): one per scene, effect and variant animated."""
     sources = [frames, temporal] + ([missing] if missing is not None else [])
     keys = list(dict.fromkeys(k for rows in sources
                               for k in zip(rows.scene, rows.effect, rows.variant)))
@@ -199,24 +213,43 @@ def still_and_temporal(frames: pd.DataFrame, temporal: pd.DataFrame,
                                     bool(r.noise_floor_exact)),
                        format_score(r.debiased_score, True, low=r.debiased_ci_low,
                                     high=r.debiased_ci_high)]
-        out.append([scene, effect, variant, metric_label(metric), *still, *flicker])
+        video = [] if videos is None else _video_cells(videos[
+            (videos.scene == scene) & (videos.effect == effect) & (videos.variant == variant)],
+            missing is not None and bool(
+                ((missing.scene == scene) & (missing.effect == effect)
+                 & (missing.variant == variant) & (missing.metric == JOD)).any()))
+        out.append([scene, effect, variant, metric_label(metric), *still, *flicker, *video])
     return out
 
 
-def _note(rows: list[list[str]]) -> str:
+def _video_cells(row: pd.DataFrame, failed: bool) -> list[str]:
+    """The JOD and its floor (``n/a`` where the effect has no ``jod`` row, ``failed`` where a
+    render it needs failed)."""
+    if row.empty:
+        return [FAILED_MARK if failed else "n/a", ""]
+    r = row.iloc[0]
+    return [format_score(r.score, bool(r.resolved), bool(r.worse_than_seed), low=r.ci_low,
+                         high=r.ci_high),
+            format_floor(r.noise_floor, r.noise_floor_ci_low, r.noise_floor_ci_high,
+                         bool(r.noise_floor_exact))]
+
+
+def _note(rows: list[list[str]], header: list[str]) -> str:
     failed = any(FAILED_MARK in cell for row in rows for cell in row)
-    return NOTE + (f" {FAILED_NOTE}" if failed else "")
+    return (NOTE + (f" {VIDEO_NOTE}" if len(header) > len(HEADER) else "")
+            + (f" {FAILED_NOTE}" if failed else ""))
 
 
-def to_markdown(rows: list[list[str]]) -> str:
-    lines = ["| " + " | ".join(HEADER) + " |", "|" + "|".join("---" for _ in HEADER) + "|"]
+def to_markdown(rows: list[list[str]], header: list[str] = HEADER) -> str:
+    lines = ["| " + " | ".join(header) + " |", "|" + "|".join("---" for _ in header) + "|"]
     lines += ["| " + " | ".join(row) + " |" for row in rows]
-    return "\n".join(lines) + f"\n\n{_note(rows)}\n"
+    return "\n".join(lines) + f"\n\n{_note(rows, header)}\n"
 
 
-def to_latex(rows: list[list[str]]) -> str:
-    body = [r"\begin{tabular}{llll" + "r" * (len(HEADER) - 4) + "}", r"\toprule",
-            " & ".join(latex_cell(h) for h in HEADER) + r" \\", r"\midrule"]
+def to_latex(rows: list[list[str]], header: list[str] = HEADER) -> str:
+    body = [r"\begin{tabular}{llll" + "r" * (len(header) - 4) + "}", r"\toprule",
+            " & ".join(latex_cell(h) for h in header) + r" \\", r"\midrule"]
     body += [" & ".join(latex_cell(cell) for cell in row) + r" \\" for row in rows]
     body += [r"\bottomrule", r"\end{tabular}"]
-    return f"% {_note(rows)}\n% Needs \\usepackage{{booktabs}}.\n" + "\n".join(body) + "\n"
+    return (f"% {_note(rows, header)}\n% Needs \\usepackage{{booktabs}}.\n"
+            + "\n".join(body) + "\n")

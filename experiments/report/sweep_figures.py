@@ -86,8 +86,9 @@ def band_limit(metric: str, scores: np.ndarray, floors: np.ndarray) -> float:
     """The far edge of the noise band: 0 for errors, the best value for similarities."""
     if not METRICS[metric].higher_is_better:
         return 0.0
-    if metric == "ssim":
-        return 1.0
+    best = METRICS[metric].valid[1]  # SSIM's 1, JOD's 10; PSNR has none
+    if np.isfinite(best):
+        return float(best)
     finite = np.concatenate([scores[np.isfinite(scores)], floors[np.isfinite(floors)]])
     return float(finite.max()) if finite.size else 0.0
 

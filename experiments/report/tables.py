@@ -39,7 +39,8 @@ EXACT = "exact"
 
 
 _METRIC_NAMES = {"mae": "MAE", "rmse": "RMSE", "ssim": "SSIM", "psnr": "PSNR", "flip": "FLIP",
-                 "flip_hdr": "HDR-FLIP", "ciede2000": "CIEDE2000", "relmse": "relMSE"}
+                 "flip_hdr": "HDR-FLIP", "ciede2000": "CIEDE2000", "relmse": "relMSE",
+                 "jod": "JOD"}
 
 
 def metric_label(metric: str) -> str:

@@ -39,18 +39,12 @@ def evaluate_temporal(plan: Plan, evaluation: TemporalEvaluation, cache_dir) -> 
     stems = temporal_stems(evaluation.effect)
     seeds = len(evaluation.frames[0].references)
     flicker = EffectFlicker(effect, seeds)
-    warm, reference_s = [], []
     for frame in evaluation.frames:
         flicker.add_frame(load_buffers(render_dir(cache_dir, plan.renders[frame.realtime]),
                                        stems),
                           [load_buffers(render_dir(cache_dir, plan.renders[key]), stems)
                            for key in frame.references])
-        warm.append(realtime_ms(read_meta(cache_dir, plan.renders[frame.realtime]), "warm_ms"))
-        meta = read_meta(cache_dir, plan.renders[frame.references[0]])
-        reference_s.append(float(meta.get("total_ms", math.nan)) / 1000.0)
     score = flicker.result()
-    cold = realtime_ms(read_meta(cache_dir, plan.renders[evaluation.frames[0].realtime]),
-                       "cold_ms")
     return [{
         "study": evaluation.study, "scene": evaluation.scene, "effect": evaluation.effect,
         "variant": evaluation.variant, "parameter": evaluation.parameter,
@@ -64,10 +58,23 @@ def evaluate_temporal(plan: Plan, evaluation: TemporalEvaluation, cache_dir) -> 
         "resolved": bool(is_resolved(FLICKER, score.score, score.low, score.high, score.floor,
                                      score.floor_low, score.floor_high)),
         "higher_is_better": METRICS[FLICKER].higher_is_better,
-        "realtime_ms": _mean(warm), "realtime_cold_ms": cold, "reference_s": _mean(reference_s),
+        **frame_timings(plan, evaluation, cache_dir),
         "realtime_hash": "", "reference_hash": "", "noise_hash": "", "reference_hashes": "",
         "versions": results.package_versions(),
     }]
+
+
+def frame_timings(plan: Plan, evaluation: TemporalEvaluation, cache_dir) -> dict:
+    """The timing columns of a temporal row (see the module's docstring)."""
+    warm, reference_s = [], []
+    for frame in evaluation.frames:
+        warm.append(realtime_ms(read_meta(cache_dir, plan.renders[frame.realtime]), "warm_ms"))
+        meta = read_meta(cache_dir, plan.renders[frame.references[0]])
+        reference_s.append(float(meta.get("total_ms", math.nan)) / 1000.0)
+    cold = realtime_ms(read_meta(cache_dir, plan.renders[evaluation.frames[0].realtime]),
+                       "cold_ms")
+    return {"realtime_ms": _mean(warm), "realtime_cold_ms": cold,
+            "reference_s": _mean(reference_s)}
 
 
 def _mean(values) -> float:

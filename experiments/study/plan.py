@@ -15,7 +15,9 @@ A study's ``[animation]`` (``experiments.study.animation``) adds, per animated s
 effect and variant, one evaluation of that frame (``parameter = "water.time"``, ``time`` set)
 against the frame's own reference seeds, and per scene, effect and variant one
 ``TemporalEvaluation`` over all the frames (the ``flicker`` rows); a sweep with ``animate``
-adds one per point of the sweep, over that point's frames.
+adds one per point of the sweep, over that point's frames. Where ColorVideoVDP runs
+(``experiments.measure.video_metric``), each image effect's frames also get a second
+``TemporalEvaluation`` with the metric ``jod`` (the video rows), under a key of its own.
 
 Example::
 
@@ -28,7 +30,15 @@ from __future__ import annotations
 import json
 from dataclasses import dataclass
 
-from experiments.measure import debiased, flags, metrics, seed_scores, seed_statistics, temporal
+from experiments.measure import (
+    debiased,
+    flags,
+    metrics,
+    seed_scores,
+    seed_statistics,
+    temporal,
+    video_metric,
+)
 from experiments.measure import effects as effect_definitions
 from experiments.runs.cache import content_key, modules_version, render_spec
 from experiments.study.animation import ANIMATION, TIME_KEY
@@ -71,7 +81,7 @@ class TemporalEvaluation:
     variant: str
     parameter: str  # ANIMATION, or the parameter of an animated sweep
     value: str  # the animation's label, or the sweep point's value
-    metrics: tuple[str, ...]  # (temporal.FLICKER,)
+    metrics: tuple[str, ...]  # (temporal.FLICKER,) or (video_metric.JOD,)
     frames: tuple[Evaluation, ...]  # the frames' evaluations, in time order
     key: str
 
@@ -214,10 +224,17 @@ def _temporal(study, label, frames, parameter: str, value: str,
     temporal_code = modules_version(temporal)
     result = []
     for (effect, variant), group in frames.items():
-        key = content_key([study.name, label, effect, variant, parameter, value,
-                           [frame.renders for frame in group], metrics_code, temporal_code])
+        same = [study.name, label, effect, variant, parameter, value,
+                [frame.renders for frame in group], metrics_code]
         result.append(TemporalEvaluation(study.name, label, effect, variant, parameter, value,
-                                         (temporal.FLICKER,), tuple(group), key))
+                                         (temporal.FLICKER,), tuple(group),
+                                         content_key(same + [temporal_code])))
+        if effect in video_metric.VIDEO_EFFECTS and video_metric.video_metric_unusable() is None:
+            video_key = content_key(same + [video_metric.JOD, modules_version(video_metric),
+                                            video_metric.video_metric_version()])
+            result.append(TemporalEvaluation(study.name, label, effect, variant, parameter,
+                                             value, (video_metric.JOD,), tuple(group),
+                                             video_key))
     return result
 
 

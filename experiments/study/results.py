@@ -51,7 +51,8 @@ FLOAT_COLUMNS = ("time", "score", "ci_low", "ci_high", "noise_floor", "noise_flo
                  "noise_floor_ci_high", "debiased_score", "debiased_ci_low", "debiased_ci_high",
                  "realtime_ms", "realtime_cold_ms", "reference_s")
 _PACKAGES = ("waterbench", "numpy", "mitsuba", "drjit", "moderngl", "scikit-image",
-             "flip-evaluator", "colour-science", "OpenEXR")
+             "flip-evaluator", "colour-science", "OpenEXR", "cvvdp", "torch")  # the last
+# two: the [video] extra's ColorVideoVDP (the jod rows), None where it is not installed
 
 
 @functools.lru_cache(maxsize=1)

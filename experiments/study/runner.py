@@ -47,6 +47,7 @@ from pathlib import Path
 import pandas as pd
 
 import realtime
+from experiments.measure.video_metric import JOD
 from experiments.runs import failures
 from experiments.runs.cache import clean_partials, is_cached
 from experiments.runs.executors import run_renders
@@ -59,6 +60,7 @@ from experiments.study.plan import Plan, TemporalEvaluation, make_plan
 from experiments.study.population_files import population_dir, write_population_files
 from experiments.study.study_file import Study
 from experiments.study.tuning import study_tunings, write_tuning_summary
+from experiments.study.video_rows import evaluate_video
 from realtime.texture_memory import check_spec_fits
 from reference.memory import check_spec_fits as check_reference_fits
 from scene.files import write_json
@@ -140,8 +142,7 @@ def _run_study(study: Study, out_dir, *, executor, workers, scheduler, cache_dir
             for evaluation in [e for e in waiting
                                if set(e.renders) <= ready]:
                 progress.start(f"comparing {evaluation.scene} {evaluation.effect}")
-                rows = (evaluate_temporal if isinstance(evaluation, TemporalEvaluation)
-                        else evaluate)(plan, evaluation, cache_dir)
+                rows = evaluator(evaluation)(plan, evaluation, cache_dir)
                 results.save_rows(out_dir, evaluation.key, rows)
                 waiting.remove(evaluation)
                 evaluated += 1
@@ -202,6 +203,14 @@ def _run_study(study: Study, out_dir, *, executor, workers, scheduler, cache_dir
                       len(plan.evaluations) - len(todo), time.perf_counter() - start,
                       budgets_missing - len(budget_todo) - skipped_budgets, tuple(shown),
                       skipped)
+
+
+def evaluator(evaluation):
+    """The function that computes an evaluation's rows: a frame's or a still comparison's,
+    an animation's flicker or its video (JOD) score."""
+    if not isinstance(evaluation, TemporalEvaluation):
+        return evaluate
+    return evaluate_video if JOD in evaluation.metrics else evaluate_temporal
 
 
 def write_study_info(out_dir, study: Study, cache_dir: Path, records: dict) -> list[dict]:

@@ -1,0 +1,65 @@
+"""The video rows of an animation: one ``jod`` row per scene, image effect and variant.
+
+ColorVideoVDP's JOD (``experiments.measure.video_metric``) of the real-time frame sequence
+against each reference seed's (the k-th seed of every frame, at the animation's frame rate),
+with the noise floor between pairs of seeds; higher is better, 10 = identical. ``seed_scores``
+holds the per-seed JODs, so that ``worse_than_seed`` pairs a variant with the seed by seeds
+as for every other row, on the error scale 10 - JOD; ``resolved`` is the one rule of
+``experiments.measure.flags``; no debiased value (NaN). ``parameter`` and ``value`` are those
+of the ``flicker`` row of the same frames (``experiments.study.animation_rows``, whose timing
+columns these rows share); ``time`` is NaN and the hash columns are "".
+
+The plan holds these evaluations only where cvvdp runs (``experiments.study.plan``), under
+keys of their own that include cvvdp's version, so that installing the extra later adds the
+rows without recomputing anything else, and a new cvvdp recomputes them.
+"""
+
+from __future__ import annotations
+
+import math
+
+from experiments.measure.effects import EFFECTS, load_buffers
+from experiments.measure.flags import is_resolved
+from experiments.measure.metrics import METRICS
+from experiments.measure.seed_statistics import format_values
+from experiments.measure.video_metric import (
+    JOD,
+    effect_sequences,
+    jod_of_sequences,
+)
+from experiments.runs.cache import render_dir
+from experiments.study import results
+from experiments.study.animation_rows import frame_timings, temporal_stems
+from experiments.study.plan import Plan, TemporalEvaluation
+
+
+def evaluate_video(plan: Plan, evaluation: TemporalEvaluation, cache_dir) -> list[dict]:
+    """The ``jod`` row of one scene, image effect and variant."""
+    effect = EFFECTS[evaluation.effect]
+    stems = temporal_stems(evaluation.effect)
+
+    def buffers(key):
+        return load_buffers(render_dir(cache_dir, plan.renders[key]), stems)
+
+    frames = [(buffers(frame.realtime), [buffers(key) for key in frame.references])
+              for frame in evaluation.frames]
+    test, references = effect_sequences(effect, frames)
+    del frames
+    score = jod_of_sequences(test, references, plan.study.animation.fps)
+    nan = math.nan
+    return [{
+        "study": evaluation.study, "scene": evaluation.scene, "effect": evaluation.effect,
+        "variant": evaluation.variant, "parameter": evaluation.parameter,
+        "value": evaluation.value, "time": nan, "metric": JOD,
+        "score": score.score, "ci_low": score.low, "ci_high": score.high,
+        "seed_scores": format_values(score.per_seed), "seeds": len(score.per_seed),
+        "noise_floor": score.floor, "noise_floor_ci_low": score.floor_low,
+        "noise_floor_ci_high": score.floor_high, "noise_floor_exact": score.floor_exact,
+        "debiased_score": nan, "debiased_ci_low": nan, "debiased_ci_high": nan,
+        "resolved": bool(is_resolved(JOD, score.score, score.low, score.high, score.floor,
+                                     score.floor_low, score.floor_high)),
+        "higher_is_better": METRICS[JOD].higher_is_better,
+        **frame_timings(plan, evaluation, cache_dir),
+        "realtime_hash": "", "reference_hash": "", "noise_hash": "", "reference_hashes": "",
+        "versions": results.package_versions(),
+    }]
