@@ -50,6 +50,12 @@ struct ScreenHit {
     bool hit;    // the ray passed behind the stored surface before leaving the screen
     vec2 uv;     // [0, 1] texture coordinates of the crossing (without a hit: see below)
     float t;     // distance along the ray to that point (m)
+    // Without a hit, why: the ray passed behind a nearer stored surface (what it meets there
+    // is hidden from the buffer's camera), or it never did and was cut by the screen's border
+    // (what it meets lies outside the buffer); neither: it reached the far plane (or, turned
+    // towards the camera, twice the near plane) in front of everything stored.
+    bool went_behind;
+    bool left_screen;
 };
 
 // Stored eye-axis depth at a screen position from the nearest texel; sky is infinitely far.
@@ -146,6 +152,8 @@ ScreenHit screen_march(vec3 origin, vec3 dir, mat4 vp, sampler2D depth_buffer) {
             else f_front = f;
         }
     }
+    result.went_behind = !result.hit && went_behind;
+    result.left_screen = !result.hit && !went_behind && f_end < 1.0;
     float f = result.hit ? 0.5 * (f_front + f_behind) : f_last;
     result.uv = (s0 + ds * f) * 0.5 + 0.5;
     result.t = f * t_end * k1 / (k0 + (k1 - k0) * f);
