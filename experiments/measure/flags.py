@@ -21,13 +21,14 @@ The error scale:
 - metrics where lower is better (MAE, RMSE, FLIP, CIEDE2000, relMSE, position and normal
   error, false shadow and false light): the score itself; the noise floor is the same metric
   between two reference seeds, the error that noise alone makes;
-- SSIM: 1 - SSIM (the floor 1 - SSIM between the seeds);
+- similarities with a best value (the top of ``MetricInfo.valid``): how far below it, so
+  SSIM's 1 - SSIM (the floor 1 - SSIM between the seeds) and ColorVideoVDP's 10 - JOD
+  (``experiments.measure.video_metric``), the JODs below identical videos;
 - PSNR: the mean-square error it stands for, 10^(-PSNR/10) (peak 1; an infinite PSNR is 0).
-- JOD (ColorVideoVDP, ``experiments.measure.video_metric``): 10 - JOD, the JODs below
-  identical videos.
 
-A NaN score or floor, a seed row that is missing, and every ``seed`` row give ``False``. Other
-metrics where higher is better have no error scale here and are never flagged.
+A NaN score or floor, a seed row that is missing, and every ``seed`` row give ``False``. A
+metric where higher is better and no best value exists has no error scale here and is never
+flagged.
 
 ``WORSE_MARK`` is the mark every table puts after a flagged score.
 
@@ -56,16 +57,15 @@ def error_scale(metric: str, values) -> np.ndarray:
     """``values`` of ``metric`` on a scale where 0 is perfect and larger is worse (NaN where
     the metric has no such scale)."""
     values = np.asarray(values, np.float64)
-    if metric == "ssim":
-        return 1.0 - values
     if metric == "psnr":
         with np.errstate(over="ignore"):
             return np.power(10.0, -values / 10.0)
-    if metric == "jod":  # the best value, 10, is that of identical videos
-        return METRICS[metric].valid[1] - values
     info = METRICS.get(metric)
-    if info is None or info.higher_is_better:
+    if info is None:
         return np.full(values.shape, np.nan)
+    if info.higher_is_better:  # a similarity with a best value: how far below it
+        best = info.valid[1]
+        return best - values if np.isfinite(best) else np.full(values.shape, np.nan)
     return values
 
 
