@@ -75,15 +75,21 @@ NAN = math.nan
 
 
 @dataclass(frozen=True)
-class TemporalScore:
-    per_seed: tuple[float, ...]  # F_k, against each reference seed, in order
+class SequenceScore:
+    """A score of a whole frame sequence against K reference seeds, with its noise floor."""
+    per_seed: tuple[float, ...]  # against each reference seed, in order
     score: float  # their mean
     low: float  # 95% interval (NaN where undefined)
     high: float
     floor: float  # mean over the pairs of seeds
     floor_low: float
     floor_high: float
-    floor_exact: bool  # every pair of seeds changes alike: an analytic reference term
+    floor_exact: bool  # every pair of seeds agrees: an analytic reference term
+
+
+@dataclass(frozen=True)
+class TemporalScore(SequenceScore):
+    """The flicker score (per seed F_k) with its debiased value."""
     debiased: float
     debiased_low: float
     debiased_high: float

@@ -42,13 +42,13 @@ import functools
 import importlib.metadata
 import importlib.util
 import warnings
-from dataclasses import dataclass
 
 import numpy as np
 
 from experiments.measure.effects import EFFECTS, Effect, effect_mask
 from experiments.measure.seed_scores import clipped
 from experiments.measure.seed_statistics import mean_interval, pair_mean_interval, seed_pairs
+from experiments.measure.temporal import SequenceScore
 from scene.images import tonemap
 
 JOD = "jod"  # the metric name of the video rows
@@ -64,18 +64,6 @@ THREADS = 1
 # mapping to luminance (a gain, a clip) would set their JOD; what they do to the picture is in
 # the composite's JOD, and the flicker score measures them in their own units.
 VIDEO_EFFECTS = tuple(name for name, effect in EFFECTS.items() if effect.kind == "image")
-
-
-@dataclass(frozen=True)
-class VideoScore:
-    per_seed: tuple[float, ...]  # J_k, against each reference seed's sequence, in order
-    score: float  # their mean
-    low: float  # 95% interval (NaN where undefined)
-    high: float
-    floor: float  # mean over the pairs of seeds
-    floor_low: float
-    floor_high: float
-    floor_exact: bool  # every seed's sequence is the same: an analytic reference term
 
 
 @functools.lru_cache(maxsize=1)
@@ -144,7 +132,7 @@ def jod(test_frames, reference_frames, fps: float) -> float:
     return min(float(value), IDENTICAL)
 
 
-def jod_of_sequences(test_frames, reference_frames, fps: float) -> VideoScore:
+def jod_of_sequences(test_frames, reference_frames, fps: float) -> SequenceScore:
     """The score and floor of the module's docstring: ``test_frames`` (F, H, W, 3) and
     ``reference_frames`` (K, F, H, W, 3), K >= 2, display values in [0, 1]."""
     references = np.asarray(reference_frames, np.float32)
@@ -157,7 +145,7 @@ def jod_of_sequences(test_frames, reference_frames, fps: float) -> VideoScore:
     pairs = {(j, k): jod(references[k], references[j], fps) for j, k in seed_pairs(seeds)}
     floor, floor_low, floor_high = pair_mean_interval(pairs, seeds)
     exact = all(np.array_equal(references[j], references[k]) for j, k in seed_pairs(seeds))
-    return VideoScore(per_seed, score, *clipped(JOD, low, high), floor,
+    return SequenceScore(per_seed, score, *clipped(JOD, low, high), floor,
                       *clipped(JOD, floor_low, floor_high), exact)
 
 

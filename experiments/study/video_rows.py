@@ -16,20 +16,14 @@ rows without recomputing anything else, and a new cvvdp recomputes them.
 
 from __future__ import annotations
 
-import math
-
 from experiments.measure.effects import EFFECTS, load_buffers
-from experiments.measure.flags import is_resolved
-from experiments.measure.metrics import METRICS
-from experiments.measure.seed_statistics import format_values
 from experiments.measure.video_metric import (
     JOD,
     effect_sequences,
     jod_of_sequences,
 )
 from experiments.runs.cache import render_dir
-from experiments.study import results
-from experiments.study.animation_rows import frame_timings, temporal_stems
+from experiments.study.animation_rows import sequence_row, temporal_stems
 from experiments.study.plan import Plan, TemporalEvaluation
 
 
@@ -46,20 +40,4 @@ def evaluate_video(plan: Plan, evaluation: TemporalEvaluation, cache_dir) -> lis
     test, references = effect_sequences(effect, frames)
     del frames
     score = jod_of_sequences(test, references, plan.study.animation.fps)
-    nan = math.nan
-    return [{
-        "study": evaluation.study, "scene": evaluation.scene, "effect": evaluation.effect,
-        "variant": evaluation.variant, "parameter": evaluation.parameter,
-        "value": evaluation.value, "time": nan, "metric": JOD,
-        "score": score.score, "ci_low": score.low, "ci_high": score.high,
-        "seed_scores": format_values(score.per_seed), "seeds": len(score.per_seed),
-        "noise_floor": score.floor, "noise_floor_ci_low": score.floor_low,
-        "noise_floor_ci_high": score.floor_high, "noise_floor_exact": score.floor_exact,
-        "debiased_score": nan, "debiased_ci_low": nan, "debiased_ci_high": nan,
-        "resolved": bool(is_resolved(JOD, score.score, score.low, score.high, score.floor,
-                                     score.floor_low, score.floor_high)),
-        "higher_is_better": METRICS[JOD].higher_is_better,
-        **frame_timings(plan, evaluation, cache_dir),
-        "realtime_hash": "", "reference_hash": "", "noise_hash": "", "reference_hashes": "",
-        "versions": results.package_versions(),
-    }]
+    return [sequence_row(plan, evaluation, cache_dir, JOD, score)]
