@@ -33,7 +33,7 @@ import math
 
 import numpy as np
 
-from experiments.measure.effects import Effect, effect_mask
+from experiments.measure.effects import Effect, as_rgb, effect_mask
 from experiments.measure.metrics import RELMSE_EPSILON
 from experiments.measure.seed_statistics import jackknife_interval
 from scene.images import tonemap
@@ -62,9 +62,9 @@ def _elements(effect: Effect, metric: str, test: dict, references: list[dict]):
     def values(buffers):
         image = np.asarray(buffers[buffer], np.float64)
         if metric == "psnr":
-            image = tonemap(image if image.ndim == 3 else np.repeat(image[..., None], 3, -1))
-        elif metric == "relmse" and image.ndim == 2:
-            image = np.repeat(image[..., None], 3, -1)
+            image = tonemap(as_rgb(image))
+        elif metric == "relmse":
+            image = as_rgb(image)
         return (image if mask is None else image[mask]).reshape(-1)
 
     test_values = values(test)

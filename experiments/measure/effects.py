@@ -126,7 +126,7 @@ def compare(effect: Effect, test: dict[str, np.ndarray], reference: dict[str, np
         if effect.kind == "geometry":
             scores[name] = _GEOMETRY_FUNCTIONS[name](a, b, mask)
         elif effect.kind == "image":
-            scores[name] = _IMAGE_FUNCTIONS[name](_rgb(a), _rgb(b), mask)
+            scores[name] = _IMAGE_FUNCTIONS[name](as_rgb(a), as_rgb(b), mask)
         elif name == "ssim":
             scores[name] = m.ssim_scalar(a, b, mask, effect.value_range)
         else:
@@ -171,7 +171,8 @@ def compare_dirs(effect: Effect, test_dir, reference_dir, metric_names=None) -> 
                    metric_names)
 
 
-def _rgb(image) -> np.ndarray:
+def as_rgb(image) -> np.ndarray:
+    """An (H, W, 3) image of an (H, W) or (H, W, 3) buffer (a grey map repeated)."""
     image = np.asarray(image)
     if image.ndim == 2:
         return np.repeat(image[..., None], 3, axis=-1)

@@ -231,10 +231,16 @@ def ciede2000(test, reference, mask=None, exposure: float | None = None) -> floa
     return float(np.mean(colour.delta_E(lab(test), lab(reference), method="CIE 2000")))
 
 
+def relative_squared_errors(test, reference) -> np.ndarray:
+    """Per pixel, (a - b)^2 / (b^2 + eps) averaged over the channels: relMSE's map."""
+    test, reference = np.asarray(test, np.float64), np.asarray(reference, np.float64)
+    per_element = (test - reference) ** 2 / (reference ** 2 + RELMSE_EPSILON)
+    return per_element.reshape(*test.shape[:2], -1).mean(-1)
+
+
 def relmse(test, reference, mask=None) -> float:
     test, reference, mask = _check(test, reference, mask)
-    per_pixel = (test - reference) ** 2 / (reference ** 2 + RELMSE_EPSILON)
-    return _masked_mean(per_pixel.reshape(*mask.shape, -1).mean(-1), mask)
+    return _masked_mean(relative_squared_errors(test, reference), mask)
 
 
 def position_error(test, reference, mask=None) -> float:
@@ -246,15 +252,22 @@ def position_error(test, reference, mask=None) -> float:
 def normal_error(test, reference, mask=None) -> float:
     """Mean angle (degrees) between (H, W, 3) normal buffers (normalised here)."""
     test, reference, mask = _check(test, reference, mask)
+    return _masked_mean(normal_angles(test, reference), mask)
+
+
+def normal_angles(test, reference) -> np.ndarray:
+    """Per pixel, the angle (degrees) between (H, W, 3) normals (normalised here): the map
+    whose masked mean is the normal error."""
 
     def unit(n):
+        n = np.asarray(n, np.float64)
         length = np.linalg.norm(n, axis=-1, keepdims=True)
         return n / np.where(length > 0.0, length, 1.0)
 
     a, b = unit(test), unit(reference)
     # atan2(|a x b|, a . b) is accurate for small angles, and exactly 0 for equal normals
-    angle = np.arctan2(np.linalg.norm(np.cross(a, b), axis=-1), np.sum(a * b, axis=-1))
-    return _masked_mean(np.degrees(angle), mask)
+    return np.degrees(np.arctan2(np.linalg.norm(np.cross(a, b), axis=-1),
+                                 np.sum(a * b, axis=-1)))
 
 
 def false_shadow(test, reference, mask=None) -> float:

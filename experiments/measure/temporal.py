@@ -60,7 +60,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from experiments.measure.debiased import to_metric
-from experiments.measure.effects import Effect, effect_mask
+from experiments.measure.effects import Effect, as_rgb, effect_mask
 from experiments.measure.seed_scores import clipped
 from experiments.measure.seed_statistics import (
     jackknife_interval,
@@ -185,7 +185,7 @@ def effect_values(effect: Effect, buffers: dict, mask) -> np.ndarray:
     pixel), flattened over pixels and channels."""
     image = np.asarray(buffers[effect.buffer], np.float64)
     if effect.kind == "image":
-        image = tonemap(image if image.ndim == 3 else np.repeat(image[..., None], 3, -1))
+        image = tonemap(as_rgb(image))
     return (image if mask is None else image[mask]).reshape(-1)
 
 

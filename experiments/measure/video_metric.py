@@ -45,7 +45,7 @@ import warnings
 
 import numpy as np
 
-from experiments.measure.effects import EFFECTS, Effect, effect_mask
+from experiments.measure.effects import EFFECTS, Effect, as_rgb, effect_mask
 from experiments.measure.seed_scores import clipped
 from experiments.measure.seed_statistics import mean_interval, pair_mean_interval, seed_pairs
 from experiments.measure.temporal import SequenceScore
@@ -153,7 +153,7 @@ def display_values(effect: Effect, buffers: dict, mask) -> np.ndarray:
     """An image effect's buffer as the video shows it: tone-mapped, black outside ``mask``
     (None: every pixel), float32 (H, W, 3)."""
     image = np.asarray(buffers[effect.buffer], np.float64)
-    shown = tonemap(image if image.ndim == 3 else np.repeat(image[..., None], 3, -1))
+    shown = tonemap(as_rgb(image))
     if mask is not None:
         shown = np.where(mask[..., None], shown, 0.0)
     return shown.astype(np.float32)

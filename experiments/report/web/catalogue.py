@@ -88,16 +88,7 @@ def comparisons(table: pd.DataFrame, cache_dir: Path) -> list[Comparison]:
     groups = table.groupby(["scene", "effect", "parameter", "value"], sort=False)
     for (scene, effect, parameter, value), rows in groups:
         comparison = Comparison(scene, effect, parameter, value)
-        for variant, chosen in rows.groupby("variant", sort=False):
-            rendered = chosen[chosen.realtime_hash.astype(str) != ""]
-            if rendered.empty:  # a temporal score names no single render: no image to show
-                continue
-            first = rendered.iloc[0]
-            if has_renders(cache_dir, first.realtime_hash, first.reference_hash):
-                comparison.entries.append(Entry(variant, variant, first.realtime_hash,
-                                                first.reference_hash, chosen))
-            else:
-                comparison.missing.append(variant)
+        _add_entries(comparison, rows, "variant", cache_dir)
         if comparison.entries:
             found.append(comparison)
     found.sort(key=lambda c: (c.parameter != "", c.scene, effect_order.get(c.effect, 99),
@@ -113,17 +104,25 @@ def budget_comparisons(budget: pd.DataFrame | None, cache_dir: Path) -> list[Com
     upgrades = budget[budget.kind == UPGRADE]
     for scene, rows in upgrades.groupby("scene", sort=True):
         comparison = Comparison(scene, BUDGET_EFFECT, budget=True)
-        for configuration, chosen in rows.groupby("configuration", sort=False):
-            first = chosen.iloc[0]
-            if has_renders(cache_dir, first.realtime_hash, first.reference_hash):
-                comparison.entries.append(Entry(configuration, configuration,
-                                                first.realtime_hash, first.reference_hash,
-                                                chosen))
-            else:
-                comparison.missing.append(configuration)
+        _add_entries(comparison, rows, "configuration", cache_dir)
         if comparison.entries:
             found.append(comparison)
     return found
+
+
+def _add_entries(comparison: Comparison, rows: pd.DataFrame, by: str, cache_dir: Path) -> None:
+    """One entry per value of the column ``by`` (a variant, a budget configuration) whose
+    renders are cached, in the rows' order; the others are named in ``missing``."""
+    for label, chosen in rows.groupby(by, sort=False):
+        rendered = chosen[chosen.realtime_hash.astype(str) != ""]
+        if rendered.empty:  # a temporal score names no single render: no image to show
+            continue
+        first = rendered.iloc[0]
+        if has_renders(cache_dir, first.realtime_hash, first.reference_hash):
+            comparison.entries.append(Entry(label, label, first.realtime_hash,
+                                            first.reference_hash, chosen))
+        else:
+            comparison.missing.append(label)
 
 
 def _number_first(value: str) -> tuple:

@@ -3,7 +3,7 @@
 Keys are paths without the ``.js``: ``realtime-<hash>/final`` (a render's buffer),
 ``realtime-<hash>/meta`` (its ``meta.json``), ``pairs/<rt>-<ref>-<buffer>-<kind>/abs`` (an error
 map). Many pages share a reference or a seed render; ``DataFolder`` writes each key the first
-time a page asks for it and counts the bytes. ``RenderReader`` reads the cache's buffers, each
+time a page asks for it. ``RenderReader`` reads the cache's buffers, each
 once per build.
 
 Example::
@@ -58,9 +58,6 @@ class DataFolder:
             write_json_script(self.path(key), key, meta)
             self.written.add(key)
         return key
-
-    def size(self) -> int:
-        return sum(self.path(key).stat().st_size for key in self.written)
 
 
 class RenderReader:

@@ -30,7 +30,7 @@ from pathlib import Path
 import numpy as np
 
 from experiments.measure.effects import Effect
-from experiments.measure.metrics import RELMSE_EPSILON
+from experiments.measure.metrics import RELMSE_EPSILON, normal_angles, relative_squared_errors
 from experiments.measure.render_dirs import read_buffer
 from scene.images import tonemap
 
@@ -51,8 +51,7 @@ def channels(array) -> np.ndarray:
 
 
 def relative_difference(a, b) -> np.ndarray:
-    a, b = channels(a), channels(b)
-    return np.sqrt(((a - b) ** 2 / (b ** 2 + RELMSE_EPSILON)).mean(-1))
+    return np.sqrt(relative_squared_errors(channels(a), channels(b)))
 
 
 def flip_map(test_display, reference_display) -> np.ndarray:
@@ -74,7 +73,7 @@ def pair_maps(effect: Effect, test: dict, reference: dict) -> dict[str, np.ndarr
     if effect.kind == "geometry":
         position = np.linalg.norm(channels(test["position"]) - channels(reference["position"]),
                                   axis=-1)
-        return {"abs": position, "rel": _normal_angle(test["normal"], reference["normal"])}
+        return {"abs": position, "rel": normal_angles(test["normal"], reference["normal"])}
     a, b = channels(test[effect.buffer]), channels(reference[effect.buffer])
     if effect.kind == "image":
         shown = tonemap(a), tonemap(b)
@@ -82,16 +81,6 @@ def pair_maps(effect: Effect, test: dict, reference: dict) -> dict[str, np.ndarr
         shown = np.clip(a / effect.value_range, 0, 1), np.clip(b / effect.value_range, 0, 1)
     return {"abs": np.abs(a - b).mean(-1), "rel": relative_difference(a, b),
             "flip": flip_map(*shown)}
-
-
-def _normal_angle(test, reference) -> np.ndarray:
-    def unit(n):
-        n = channels(n)
-        length = np.linalg.norm(n, axis=-1, keepdims=True)
-        return n / np.where(length > 0.0, length, 1.0)
-
-    a, b = unit(test), unit(reference)
-    return np.degrees(np.arctan2(np.linalg.norm(np.cross(a, b), axis=-1), np.sum(a * b, -1)))
 
 
 def sigma_map(reference_dir: Path, effect: Effect) -> np.ndarray | None:
