@@ -11,8 +11,10 @@ from the real-time term buffers, with some of the four terms
 replaced by the reference's buffer of the same name on the pixels where both renderers see
 water; every other pixel and term stays the real-time one. With nothing replaced the result is
 the real-time final image (the twin is exact); with all four replaced, what error remains is
-the composite formula's own (no 1/eta^2, one bounce, no sun glint) plus where the two water
-masks differ.
+the composite formula's own (one bounce; the seed's has no 1/eta^2), the real-time solids'
+and where the two water masks differ. ``oracle_composite(reference, reference, TERMS, ...)``
+composes the reference's own terms, mask and solids: what the composition (its formula, and
+its terms taken at each pixel's centre) leaves.
 
 Example::
 

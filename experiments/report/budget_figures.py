@@ -1,14 +1,16 @@
 """The error budget's table and figure: ``figures/budget.md``, ``.tex``, ``.pdf``, ``.png``.
 
-Per scene, one row per configuration (``experiments.study.budget``): the upgrades (seed, each effect
-alone at its best variant, everything at best) with the warm frame time and its ratio to the
-seed's, then the seed's oracle rows (the seed with one reference term, or all four), then best's
-(``best+oracle:...``, the same on the best render), then the noise floor. Every cell but a
-baseline's carries, in parentheses, its fall in error against its baseline (``seed``,
-``oracle:none`` or ``best+oracle:none``; positive: closer to the reference; for SSIM, the rise).
-``*`` marks a score within the reference's noise floor. The Markdown names, per scene, the term
-whose oracle lowers FLIP the most, once for the seed and once for best: the largest error
-source of each. The figure is a bar chart of composite FLIP per configuration.
+Per scene, one row per configuration (``experiments.study.budget``): the upgrades (seed, each
+effect alone at its best variant, everything at best) with the warm frame time and its ratio to
+the seed's, then the seed's oracle rows (the seed with one reference term, or all four), then
+best's (``best+oracle:...``, the same on the best render), then ``reference:composed`` (the
+reference's own terms, masks and solids composed by best's formula), then the noise floor.
+Every cell but a baseline's carries, in parentheses, its fall in error against its baseline
+(``seed``, ``oracle:none`` or ``best+oracle:none``; positive: closer to the reference; for
+SSIM, the rise). ``*`` marks a score within the reference's noise floor. The Markdown names,
+per scene, the term whose oracle lowers FLIP the most, once for the seed and once for best: the
+largest error source of each, then how far above the floor ``reference:composed`` stays. The
+figure is a bar chart of composite FLIP per configuration.
 A scene whose budget a failed render left out (``experiments.runs.failures``) is listed as
 ``failed`` in both tables and named under the figure.
 
@@ -40,7 +42,9 @@ from experiments.study.budget_oracle import (
     ALL,
     BASES,
     BEST_ORACLE,
+    COMPOSED,
     ORACLE,
+    REFERENCE_COMPOSED,
     baseline,
     oracle_configuration,
     term_of,
@@ -58,9 +62,12 @@ NOTE = ("In parentheses: the fall in error against seed (upgrades), oracle:none 
         "frame time; x seed: its ratio to the seed's. oracle:none is the seed's composite "
         "recomputed by the composite twin (equal to seed); oracle:TERM takes TERM from the "
         "reference on the pixels where both renderers see water; oracle:all takes all four, "
-        "and what error remains is the composite formula's own. best+oracle:none, "
-        "best+oracle:TERM and best+oracle:all are the same on the best render, with best's "
-        "composite and absorption variants (best+oracle:none equals best).")
+        "and what error remains is the composite formula's own and the solids' and masks'. "
+        "best+oracle:none, best+oracle:TERM and best+oracle:all are the same on the best "
+        "render, with best's composite and absorption variants (best+oracle:none equals "
+        "best). reference:composed composes the reference's own terms, water mask and solids "
+        "by best's formula, once at each pixel's centre: what exact terms composed so leave; "
+        "its fall is against best.")
 
 
 FAILED_NOTE = (f"{FAILED_MARK}: the budget of this scene was not computed, a render it needs "
@@ -151,8 +158,8 @@ def largest_source(table: pd.DataFrame, scene: str, metric: str = PRIMARY,
                 f"{top.score:.4g}")
     if not together.empty:
         text += (f"; all four terms together give {together.score.iloc[0]:.4g}, the error of "
-                 f"{whose} composite formula itself (noise floor "
-                 f"{together.noise_floor.iloc[0]:.4g})")
+                 f"{whose} composite formula itself, its solids and its water mask (noise "
+                 f"floor {together.noise_floor.iloc[0]:.4g})")
     others = []
     for other, label in COLUMNS:
         chosen = single_terms(table, scene, other, kind)
@@ -165,9 +172,27 @@ def largest_source(table: pd.DataFrame, scene: str, metric: str = PRIMARY,
     return text + "."
 
 
+def composition_limit(table: pd.DataFrame, scene: str, metric: str = PRIMARY) -> str | None:
+    """What composing exact terms by best's formula leaves of ``metric`` on ``scene``, in
+    words (None without the ``reference:composed`` row)."""
+    rows = table[(table.scene == scene) & (table.metric == metric)
+                 & (table.configuration == REFERENCE_COMPOSED)]
+    if rows.empty:
+        return None
+    row = rows.iloc[0]
+    ratio = row.score / row.noise_floor if row.noise_floor else float("nan")
+    return (f"**{scene}**: the reference's own terms, water mask and solids, composed by best's "
+            f"formula at each pixel's centre, give composite {metric.upper()} {row.score:.4g}, "
+            f"{ratio:.2f}x the noise floor of {row.noise_floor:.4g}: what exact terms composed "
+            f"once per pixel leave.")
+
+
 def largest_sources(table: pd.DataFrame, scene: str) -> list[str]:
-    """The largest-source sentence of the seed and of best, in that order."""
-    return [largest_source(table, scene, kind=kind) for kind in BASES]
+    """The largest-source sentence of the seed and of best, in that order, then what the
+    composition itself leaves (where the budget has that row)."""
+    sentences = [largest_source(table, scene, kind=kind) for kind in BASES]
+    limit = composition_limit(table, scene)
+    return sentences + ([limit] if limit else [])
 
 
 def to_markdown(table: pd.DataFrame, failed=()) -> str:
@@ -227,7 +252,8 @@ def bar_figure(table: pd.DataFrame, metric: str = PRIMARY, failed=()):
     count = max(len(set(chosen[chosen.scene == s].configuration)) for s in scenes)
     figure, axes = plt.subplots(len(scenes), 1, figsize=(5.0, 0.5 + 0.22 * count * len(scenes)
                                                          + 0.4 * len(scenes)), squeeze=False)
-    colours = {UPGRADE: "tab:blue", ORACLE: "tab:orange", BEST_ORACLE: "tab:purple"}
+    colours = {UPGRADE: "tab:blue", ORACLE: "tab:orange", BEST_ORACLE: "tab:purple",
+               COMPOSED: "tab:red"}
     for ax, scene in zip(axes[:, 0], scenes):
         rows = chosen[chosen.scene == scene].drop_duplicates("configuration")
         y = range(len(rows))

@@ -1,6 +1,6 @@
 """The error budget of a scene: which effect costs the composite the most, and what fixing it buys.
 
-Three kinds of rows, per scene of a study with ``budget = true``, at the scene's own values:
+Four kinds of rows, per scene of a study with ``budget = true``, at the scene's own values:
 
 - ``upgrade``: the composite error (SSIM, FLIP, CIEDE2000 of the real-time final image, the mean
   over the reference seeds) of the configurations ``seed`` (every effect seed),
@@ -19,13 +19,17 @@ Three kinds of rows, per scene of a study with ``budget = true``, at the scene's
   variants (``best+oracle:none``, which equals ``best`` where the twin is exact,
   ``best+oracle:<term>``, ``best+oracle:all``): which term of best's composite costs it the
   most. Both oracle kinds come from renders the budget makes anyway: no render of their own.
+- ``composed``: one row, ``reference:composed``, the reference's own terms, water mask and
+  solids composed by best's twin (``experiments.study.budget_oracle``): what exact terms,
+  composed once at each pixel's centre, leave of the composite error.
 
 Every row has ``score`` with its 95% interval over the seeds (``ci_low``, ``ci_high``,
 ``seed_scores``), ``noise_floor`` over the pairs of seeds with its interval and
 ``noise_floor_exact`` (``experiments.measure.seed_scores``), ``resolved``
 (``experiments.measure.flags``), and ``fall``: how much lower the error is than the baseline's
 (SSIM: how much higher), in the metric's units; positive means better. Upgrades fall from
-``seed``, oracle rows from ``oracle:none``, best's oracle rows from ``best+oracle:none``.
+``seed``, oracle rows from ``oracle:none``, best's oracle rows from ``best+oracle:none``,
+``reference:composed`` from ``best``.
 
 Rows of a scene are written atomically to ``OUT/budget_rows/<key>.json`` when computed (a
 re-run reuses them); ``OUT/budget.parquet`` and ``OUT/budget.csv`` hold the rows of the
@@ -55,10 +59,14 @@ from experiments.study.budget_oracle import (  # noqa: F401 (the budget's names,
     BASES,
     BEST_ORACLE,
     BEST_ORACLES,
+    COMPOSED,
     METRICS_SHOWN,
     NONE,
     ORACLE,
     ORACLES,
+    REFERENCE_COMPOSED,
+    TWINNED,
+    composed_scores,
     kind_scores,
     twin_problem,
 )
@@ -206,6 +214,12 @@ def budget_rows(job: BudgetJob, renders: dict[str, dict], cache_dir) -> list[dic
         for configuration, score in scores.items():
             rows += rows_of(kind, configuration, shown, score,
                             scores[budget_oracle.baseline(kind)], float("nan"), seed_ms, key)
+    best_variants_used = renders[dict(job.configurations)[BEST]]["options"]["variants"]
+    composed = composed_scores(references, job.water_colour, ior=job.ior,
+                               variants=best_variants_used)
+    twins = {e: v for e, v in best_variants_used.items() if e in TWINNED and v != SEED}
+    rows += rows_of(COMPOSED, REFERENCE_COMPOSED, twins, composed, upgrade_scores[BEST],
+                    float("nan"), seed_ms, "")
     return rows
 
 

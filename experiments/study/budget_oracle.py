@@ -6,6 +6,15 @@ Two kinds of oracle rows, each on one base render that the budget already makes:
 - ``best_oracle``, on the ``best`` render (every effect at its ``best`` variant):
   ``best+oracle:none``, ``best+oracle:<term>``, ``best+oracle:all``.
 
+And one row on no real-time render at all, kind ``composed``: ``reference:composed``, the
+reference's own four terms, water mask and solids composed by best's composite twin. It is
+what a pipeline that composes exact terms as best does, once at each pixel's centre, would
+score. Where it stays above the noise floor, the rest lies in the composition itself: the
+terms are taken along the ray through each pixel's centre, where the reference's final image
+averages its rays over the pixel (a texture finer than a pixel, the floor's tile joints seen
+at a distance, is sampled there, not filtered). A pipeline that filters what a pixel sees
+(best's solids filter their tiles) can score below it.
+
 ``<base>oracle:none`` is the base's composite recomputed by the composite twin with the base's
 own composite and absorption variants (``experiments.measure.composite_twin``): the base's
 final image wherever the twin is exact, and the baseline the kind's falls are measured from.
@@ -41,6 +50,7 @@ NONE, ALL = "none", "all"
 TWINNED = ("composite", "absorption")  # the effects whose variant the twin recomputes
 PREFIXES = {ORACLE: "", BEST_ORACLE: "best+"}  # kind -> what its configurations start with
 BASES = {ORACLE: "seed", BEST_ORACLE: "best"}  # kind -> the upgrade configuration it starts from
+COMPOSED, REFERENCE_COMPOSED = "composed", "reference:composed"  # the kind, its one row
 
 
 def oracle_configuration(kind: str, term: str) -> str:
@@ -83,25 +93,45 @@ def twin_problem(variants: dict[str, str]) -> str | None:
     return None
 
 
+def twin_variants(variants: dict[str, str]) -> tuple[str, str]:
+    """The composite and absorption variants the twin recomputes a render of ``variants``
+    with, in ``oracle_composite``'s order."""
+    composite_variant, absorption_variant = (variants.get(e, "seed") for e in TWINNED)
+    return composite_variant, absorption_variant
+
+
+def _scores_over_seeds(images: list[np.ndarray], references: list[dict]
+                       ) -> dict[str, SeedScore]:
+    """Composite scores of ``images[k]`` against reference seed k: the mean and interval."""
+    per_seed = [compare(EFFECTS["composite"], {"final": image.astype(np.float32)}, reference,
+                        METRICS_SHOWN) for image, reference in zip(images, references)]
+    return {metric: SeedScore(values, *mean_interval(values))
+            for metric in METRICS_SHOWN
+            for values in [tuple(float(s[metric]) for s in per_seed)]}
+
+
 def oracle_scores(realtime: dict, references: list[dict], names, water_colour, *, ior: float,
                   variants: dict[str, str]) -> dict[str, SeedScore]:
     """Composite scores of one render with ``names`` terms from the reference, recomputed with
     the render's own composite and absorption ``variants``: against seed k, with the terms of
     seed k + 1 (cyclically), the mean and interval over k."""
-    composite_variant = variants.get("composite", "seed")
-    absorption_variant = variants.get("absorption", "seed")
-    per_seed = []
-    for k, reference in enumerate(references):
-        terms_from = references[(k + 1) % len(references)]
-        image = oracle_composite(realtime, terms_from, names, water_colour, composite_variant,
-                                 absorption_variant, ior=ior)
-        per_seed.append(compare(EFFECTS["composite"], {"final": image.astype(np.float32)},
-                                reference, METRICS_SHOWN))
-    out = {}
-    for metric in METRICS_SHOWN:
-        values = tuple(float(s[metric]) for s in per_seed)
-        out[metric] = SeedScore(values, *mean_interval(values))
-    return out
+    twins = twin_variants(variants)
+    images = [oracle_composite(realtime, references[(k + 1) % len(references)], names,
+                               water_colour, *twins, ior=ior) for k in range(len(references))]
+    return _scores_over_seeds(images, references)
+
+
+def composed_scores(references: list[dict], water_colour, *, ior: float,
+                    variants: dict[str, str]) -> dict[str, SeedScore]:
+    """Scores of the reference's own terms, mask and solids composed with ``variants``'
+    composite and absorption twins: seed k + 1's composed image (cyclically) against seed
+    k's final image, the mean and interval over k. Where the composition reproduced the
+    reference's final image, these would be its noise floor."""
+    twins = twin_variants(variants)
+    others = [references[(k + 1) % len(references)] for k in range(len(references))]
+    images = [oracle_composite(other, other, TERMS, water_colour, *twins, ior=ior)
+              for other in others]
+    return _scores_over_seeds(images, references)
 
 
 def kind_scores(kind: str, realtime: dict, references: list[dict], water_colour, *, ior: float,

@@ -75,7 +75,8 @@ def test_budget_rows_cover_every_configuration_and_metric(finished):
     assert set(upgrades.configuration) == {"seed", "best"} | {f"{e}={v}" for e, v in BEST.items()}
     assert set(table[table.kind == "oracle"].configuration) == set(budget.ORACLES)
     assert set(table[table.kind == "best_oracle"].configuration) == set(budget.BEST_ORACLES)
-    assert len(table) == ((len(BEST) + 2 + len(budget.ORACLES) + len(budget.BEST_ORACLES))
+    assert set(table[table.kind == "composed"].configuration) == {"reference:composed"}
+    assert len(table) == ((len(BEST) + 2 + len(budget.ORACLES) + len(budget.BEST_ORACLES) + 1)
                           * len(budget.METRICS_SHOWN))
     assert (upgrades.ratio_to_seed == 1.0).all()  # the known renders all take 12.5 ms
     seed = table[table.configuration == "seed"]

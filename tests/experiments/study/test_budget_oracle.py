@@ -14,8 +14,10 @@ import numpy as np
 import pytest
 
 from experiments.measure.composite_twin import NoTwinError, composite
-from experiments.measure.oracle import TERMS
-from experiments.report.budget_figures import largest_source, to_markdown
+from experiments.measure.effects import EFFECTS, compare, load_buffers
+from experiments.measure.metrics import METRICS as METRIC_INFO
+from experiments.measure.oracle import BUFFERS, TERMS
+from experiments.report.budget_figures import composition_limit, largest_source, to_markdown
 from experiments.report.web.index_page import budget_html
 from experiments.runs.cache import render_dir
 from experiments.study import budget, budget_oracle
@@ -52,8 +54,9 @@ def distorted(**changes) -> dict:
 
 
 @pytest.fixture(scope="module")
-def scored(tmp_path_factory):
-    """(job, rows as a table): one scene's budget rows on the renders above."""
+def scored_in_cache(tmp_path_factory):
+    """(plan, job, rows as a table, render cache): one scene's budget rows on the renders
+    above."""
     out = tmp_path_factory.mktemp("best_oracle")
     data = {**STUDY, "budget": True, "effects": ["fresnel"], "sweeps": [],
             "variants": {"fresnel": ["seed", "exact"]}}
@@ -73,7 +76,13 @@ def scored(tmp_path_factory):
                 plan.renders[key]["options"]["variants"], job)
     rows = budget.budget_rows(job, plan.renders, cache)
     budget.save_rows(out, job.key, rows)
-    return plan, job, budget.collect([job], out)
+    return plan, job, budget.collect([job], out), cache
+
+
+@pytest.fixture(scope="module")
+def scored(scored_in_cache):
+    """(plan, job, rows as a table)."""
+    return scored_in_cache[:3]
 
 
 def scores_of(table, kind=None):
@@ -150,7 +159,41 @@ def test_the_seed_and_best_have_their_own_largest_source(scored):
     assert seed in markdown and best in markdown
     assert markdown.index(seed) < markdown.index(best) < markdown.index("| best+oracle:none |")
     html = budget_html(table, {})
-    assert html.count("<p>**pool**: ") == 2 and 'data-configuration="best+oracle:all"' in html
+    assert html.count("<p>**pool**: ") == 3 and 'data-configuration="best+oracle:all"' in html
+    limit = composition_limit(table, "pool")
+    assert limit.startswith("**pool**: the reference's own terms, water mask and solids")
+    assert limit in markdown and markdown.index(best) < markdown.index(limit)
+    assert 'data-configuration="reference:composed"' in html
+
+
+def reference_buffers(plan, job, cache) -> list[dict]:
+    return [load_buffers(render_dir(cache, plan.renders[key]), BUFFERS)
+            for key in job.references]
+
+
+def test_composed_references_score_as_their_own_seeds_where_the_terms_make_the_final(
+        scored_in_cache):
+    """The references' finals are their terms composed by best's formula, so composing seed
+    k + 1's terms gives seed k + 1's final: the row is the mean over k of seed k + 1's final
+    scored against seed k's."""
+    plan, job, table, cache = scored_in_cache
+    composed = table[table.kind == budget.COMPOSED].set_index("metric")
+    assert list(composed.configuration.unique()) == ["reference:composed"]
+    assert (composed.realtime_hash == "").all() and composed.realtime_ms.isna().all()
+    assert set(composed.variants) == {json.dumps({"absorption": "beer_lambert_refracted",
+                                                  "composite": "physical"}, sort_keys=True)}
+    references = reference_buffers(plan, job, cache)
+    count = len(references)
+    for metric in METRICS:
+        expected = np.mean([compare(EFFECTS["composite"], references[(k + 1) % count],
+                                    references[k], (metric,))[metric] for k in range(count)])
+        # (float32 files: the composed image rounds apart from the stored final)
+        assert composed.score[metric] == pytest.approx(expected, rel=1e-4, abs=1e-7), metric
+        best = table[(table.configuration == "best") & (table.metric == metric)].score.iloc[0]
+        higher_is_better = METRIC_INFO[metric].higher_is_better
+        assert composed.fall[metric] == pytest.approx(
+            expected - best if higher_is_better else best - expected, rel=1e-4, abs=1e-7)
+
 
 
 def test_a_best_variant_without_a_composite_twin_is_a_planning_error(monkeypatch):
