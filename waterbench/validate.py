@@ -1,4 +1,5 @@
-"""`waterbench validate reference`: the hybrid reference against Mitsuba's plain volpath.
+"""`waterbench validate reference | footprint`: the hybrid reference against Mitsuba's plain
+volpath, and its per-pixel terms against their pixel-footprint average.
 
 Each renderer makes independent batches (the hybrid ``--seeds`` ordinary renders, the plain
 volpath ``--batches`` renders sharing ``--spp``), and Welch's t-test compares the batch means
@@ -17,9 +18,13 @@ from pathlib import Path
 
 import typer
 
+import reference
+from experiments.measure.effects import EFFECTS, load_buffers
+from experiments.measure.footprint import FOOTPRINT_EFFECTS, MASKS, footprint_rows
+from reference.memory import check_fits
 from scene.files import write_json
 from scene.loading import load_scene, with_overrides
-from waterbench.options import OptionError, parse_reference_size
+from waterbench.options import MAX_REFERENCE_SIDE, OptionError, parse_reference_size
 
 app = typer.Typer(no_args_is_help=True, help="Check a renderer against ground truth.")
 
@@ -98,3 +103,50 @@ def validate_reference_command(
         typer.echo(f"the renderers differ in: {', '.join(differing)}")
         raise typer.Exit(1)
     typer.echo("the renderers agree in every region")
+
+
+@app.command("footprint")
+def validate_footprint_command(
+    scene: str = typer.Option(..., "--scene"),
+    size: str = typer.Option("64x64", "--size", help="WxH of the centre-sampled renders"),
+    factor: int = typer.Option(2, "--factor",
+                               help="the footprint render has factor x factor pixels per pixel"
+                                    " (2 or more)"),
+    quality: str = typer.Option("preview", "--quality", help="quality of every render"),
+    out: Path = typer.Option(None, "--out", help="where to keep the renders and "
+                             "footprint.json"),
+) -> None:
+    """Score the reference's centre-sampled terms against their pixel-footprint average (a
+    render factor times larger, box-averaged), beside the seed-to-seed floor."""
+    if factor < 2:
+        raise OptionError(f"--factor must be 2 or more (a footprint of one pixel is its "
+                          f"centre), got {factor}")
+    width, height = parse_reference_size(size)
+    # the large render's size and memory are refused before any render is made
+    big = (width * factor, height * factor)
+    if max(big) > MAX_REFERENCE_SIDE:
+        raise OptionError(f"--size {size} times --factor {factor} is {big[0]}x{big[1]}, above "
+                          f"the largest reference, {MAX_REFERENCE_SIDE}x{MAX_REFERENCE_SIDE}")
+    loaded = load_scene(scene)
+    check_fits(loaded, big, quality)
+    stems = tuple(EFFECTS[name].buffer for name in FOOTPRINT_EFFECTS) + MASKS
+    with tempfile.TemporaryDirectory() as tmp:
+        out_dir = Path(out or tmp)
+        renders = {}
+        for name, render_size, seed in (("seed-0", (width, height), 0),
+                                        ("seed-1", (width, height), 1),
+                                        ("footprint", big, 2)):
+            reference.render_reference(loaded, out_dir / name, size=render_size,
+                                       quality=quality, seed=seed)
+            renders[name] = load_buffers(out_dir / name, stems)
+        rows = footprint_rows([renders["seed-0"], renders["seed-1"]], renders["footprint"],
+                              factor)
+        write_json(out_dir / "footprint.json", {"scene": loaded.name, "size": [width, height],
+                                                "factor": factor, "quality": quality,
+                                                "rows": rows})
+    typer.echo(f"{loaded.name} {width}x{height} {quality}: centre-sampled terms (seed 0) "
+               f"against their {factor}x{factor} footprint average (seed 2), beside seed 1 "
+               f"against seed 0")
+    for row in rows:
+        typer.echo(f"  {row['effect']:10s} {row['metric']:5s} centre vs footprint "
+                   f"{row['centre_vs_footprint']:8.4f}   seed floor {row['seed_floor']:8.4f}")

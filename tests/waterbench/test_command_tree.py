@@ -14,7 +14,7 @@ from waterbench import cli
 
 TOP_LEVEL = ["scenes", "compare", "video", "tune", "view"]
 GROUPS = {"scene": ["check", "show"], "render": ["realtime", "reference"],
-          "bench": ["realtime", "reference", "study"], "validate": ["reference"],
+          "bench": ["realtime", "reference", "study"], "validate": ["reference", "footprint"],
           "study": ["run", "figures", "report", "check", "bless"], "reference": ["bless", "check"]}
 MODULES = sorted(m.name for m in pkgutil.iter_modules(waterbench.__path__)
                  if m.name != "__main__")  # __main__ runs the command line when imported
