@@ -4,7 +4,10 @@
 study's four scenes (128x128, preview reference), its own effect's primary metric is better
 than the seed's beyond the noise floor on at least one scene and worse beyond it on none, and
 the composite FLIP of that variant alone is not worse than the seed's beyond the noise floor on
-any scene; of two such variants the better on the primary metric wins. A composite variant,
+any scene; of two such variants the better on the primary metric wins. ``best`` has about
+twice the seed's frame time at 512x512 already (the interleaved line of ``waterbench bench
+realtime --sizes 512 --preset best``), so a variant whose cost would take it well past that
+(``--variant EFFECT=NAME`` times best with it) stays out, whatever its scores. A composite variant,
 whose quantity is the final image itself, is judged the same way on the final image with every
 other effect at ``best``. The scores behind each choice come from the default study
 (``waterbench study run default --out results/default``) and are tabled in the README
@@ -27,7 +30,9 @@ PRESETS: dict[str, dict[str, str]] = {
     "best": {
         # normal_map (a flat quad): worse position and normal errors; the displaced grid stays
         "geometry": SEED,
-        # raymarch helps the pond but is worse on the pool: the planar texture stays
+        # raymarch helps the pond but is worse on the pool; raymarch_fallback is better on
+        # three scenes and worse on none, but its re-entry test takes best's frame from about
+        # twice the seed's to nearly four times: the planar texture stays
         "reflection": SEED,
         "refraction": "raymarch",
         "fresnel": "exact",

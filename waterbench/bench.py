@@ -1,6 +1,7 @@
 """`waterbench bench realtime | reference | study`: speed benchmarks.
 
     waterbench bench realtime --sizes 256,512 --levels 4,8 --repeats 3
+    waterbench bench realtime --sizes 512 --preset best --variant reflection=raymarch_fallback
     waterbench bench reference --scene pool
     waterbench bench study default --out results/default --repeats 3
 
@@ -21,11 +22,17 @@ from experiments.measure.metrics import ssim_image
 from experiments.measure.seed_statistics import pair_mean_interval, seed_pairs
 from experiments.study.runner import known_variants
 from experiments.study.study_file import load_study
-from realtime.bench import format_interleaved, format_rows, interleaved_totals, run_bench
+from realtime.bench import (
+    configuration_label,
+    format_interleaved,
+    format_rows,
+    interleaved_totals,
+    run_bench,
+)
 from realtime.presets import resolve_preset
 from scene.images import read_exr
 from scene.loading import load_scene
-from waterbench.options import parse_ints, parse_reference_size
+from waterbench.options import OptionError, parse_ints, parse_reference_size, parse_variants
 from waterbench.study_timing import cached_study_seconds, waterbench_seconds
 
 app = typer.Typer(no_args_is_help=True, help="Print speed benchmarks.")
@@ -41,12 +48,17 @@ def bench_realtime_command(
     warmup: int = typer.Option(2, "--warmup", min=0, help="untimed frames first"),
     preset: str = typer.Option(None, "--preset",
                                help="also time this preset (e.g. best) beside the seed"),
+    variant: list[str] = typer.Option([], "--variant",
+                                      help="EFFECT=NAME on top of --preset, repeatable"),
 ) -> None:
     """Median frame time of the whole pipeline and of each pass."""
-    presets = ("seed",)
-    if preset is not None and preset != "seed":
-        resolve_preset(preset)  # an unknown name is a one-line error before any work
-        presets += (preset,)
+    overrides = parse_variants(variant)
+    if overrides and preset is None:
+        raise OptionError("--variant changes the configuration --preset names: give --preset")
+    presets = {"seed": resolve_preset("seed")}
+    if preset is not None and (preset != "seed" or overrides):
+        # an unknown preset, effect or variant is a one-line error before any work
+        presets[configuration_label(preset, overrides)] = resolve_preset(preset, overrides)
     loaded = load_scene(scene)
     rows = run_bench(loaded, sizes=parse_ints(sizes, "--sizes"),
                      levels=parse_ints(levels, "--levels") if levels else (),

@@ -103,3 +103,27 @@ def test_bench_refuses_an_unknown_preset(capsys):
     assert main(["bench", "realtime", "--sizes", "16", "--preset", "fastest"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "fastest" in err[0]
+
+
+@pytest.mark.gl
+def test_bench_times_a_preset_with_a_variant_changed(gl, capsys):
+    code = main(["bench", "realtime", "--sizes", "32", "--levels", "", "--repeats", "1",
+                 "--warmup", "0", "--preset", "best", "--variant",
+                 "reflection=raymarch_fallback"])
+    out = capsys.readouterr().out.splitlines()
+    assert code == 0
+    label = "best+reflection=raymarch_fallback"
+    assert [line.split()[0] for line in out if "total" in line] == ["seed", label]
+    interleaved, = [line for line in out if line.startswith("interleaved")]
+    assert re.search(rf"{re.escape(label)} [\d.]+ ms \(([\d.]+)x seed\)", interleaved)
+
+
+@pytest.mark.parametrize("extra, named", [
+    (["--variant", "reflection=raymarch_fallback"], "--preset"),
+    (["--preset", "best", "--variant", "reflection=mirror"], "mirror"),
+    (["--preset", "best", "--variant", "reflection"], "EFFECT=NAME"),
+])
+def test_bench_refuses_a_variant_it_cannot_time(capsys, extra, named):
+    assert main(["bench", "realtime", "--sizes", "16", *extra]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and named in err[0]
