@@ -1,9 +1,9 @@
 #version 450 core
-// Final pass: every pixel once. Where the water depth pass saw water, the water surface point
-// stored there is shaded with the reflected radiance (`reflected_radiance`), the refraction
-// texture at the refraction variant's lookup (`refraction_uv`), the Fresnel weight and the
-// transmittance (seed: du/dv-perturbed textures and the murk from the two depth buffers);
-// elsewhere the solids keep the radiance, position and normal the refraction pass gave them.
+// Final pass, step 3, on the pixels the water mask leaves to it (water_cull.frag.glsl): the
+// water surface point the water depth pass stored is shaded with the reflected radiance
+// (`reflected_radiance`), the refraction texture at the refraction variant's lookup
+// (`refraction_uv`), the Fresnel weight and the transmittance (seed: du/dv-perturbed textures
+// and the murk from the two depth buffers). The solids' pixels are final_solids.frag.glsl's.
 #include "lib/waves.glsl"
 #include "lib/optics.glsl"
 uniform float water_ior;
@@ -13,26 +13,11 @@ uniform float water_ior;
 #include <variant:fresnel>
 #include <variant:absorption>
 #include <variant:composite>
-layout(location = 0) out vec4 out_final;
-layout(location = 1) out vec4 out_reflection;
-layout(location = 2) out vec4 out_refraction;
-layout(location = 3) out vec4 out_absorption;
-layout(location = 4) out vec4 out_position;
-layout(location = 5) out vec4 out_normal;
+#include "lib/final_outputs.glsl"
 
 void main() {
     ivec2 t = ivec2(gl_FragCoord.xy);
     vec4 water = texelFetch(water_position, t, 0);
-    if (water.w < 0.5) {
-        // No water in front: the solid (or sky) seen straight through this pixel.
-        out_final = vec4(texelFetch(refraction_colour, t, 0).rgb, 0.0);
-        out_reflection = vec4(0.0);
-        out_refraction = vec4(0.0);
-        out_absorption = vec4(0.0);
-        out_position = vec4(texelFetch(refraction_position, t, 0).xyz, 0.0);
-        out_normal = vec4(texelFetch(refraction_normal, t, 0).xyz, 0.0);
-        return;
-    }
     vec3 p = water.xyz;
     vec2 g = wave_gradient(p.xz);
     vec3 n = normalize(vec3(-g.x, 1.0, -g.y));

@@ -66,10 +66,9 @@ float sun_visibility(vec3 p) {
     float own = texelFetch(shadow_map, clamp(centre, ivec2(0), size - 1), 0).r;
     bool own_lit = s.z + dot(slope, vec2(centre) + 0.5 - s.xy) - shadow_bias <= own;
     int radius = max(shadow_pcf, 1);
-    // The usual 3 x 3 footprint with a constant radius, which the compiler unrolls.
-    float lit = radius == 1
-        ? pcf_lit_count(s, slope, centre, size, own, own_lit, limit, 1)
-        : pcf_lit_count(s, slope, centre, size, own, own_lit, limit, radius);
+    // One call: a software rasteriser runs both sides of a branch, so a second, unrolled
+    // call for the usual radius 1 would only double its work there.
+    float lit = pcf_lit_count(s, slope, centre, size, own, own_lit, limit, radius);
     float n = float(2 * radius + 1);
     return lit / (n * n);
 }

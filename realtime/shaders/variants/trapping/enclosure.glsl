@@ -33,18 +33,24 @@ vec3 underwater_indirect(int material, vec3 p, vec3 n) {
     vec2 h = pool_half;
     float height = (p.y - trapped_heights.x) / (trapped_heights.y - trapped_heights.x);
     float near = 1e-3 * max(h.x, h.y);
-    vec3 indirect;
+    // one lookup: a software rasteriser runs every branch, so the branches pick the block
+    // and its coordinates and the texture is read once
+    int block = 0;
+    vec2 at = vec2((p.x + h.x) / (2.0 * h.x), (p.z + h.y) / (2.0 * h.y));
     if (n.x > 0.5 && p.x < -h.x + near) {
-        indirect = trapped_lookup(1, (p.z + h.y) / (2.0 * h.y), height);
+        block = 1;
+        at = vec2((p.z + h.y) / (2.0 * h.y), height);
     } else if (n.x < -0.5 && p.x > h.x - near) {
-        indirect = trapped_lookup(2, (p.z + h.y) / (2.0 * h.y), height);
+        block = 2;
+        at = vec2((p.z + h.y) / (2.0 * h.y), height);
     } else if (n.z > 0.5 && p.z < -h.y + near) {
-        indirect = trapped_lookup(3, (p.x + h.x) / (2.0 * h.x), height);
+        block = 3;
+        at = vec2((p.x + h.x) / (2.0 * h.x), height);
     } else if (n.z < -0.5 && p.z > h.y - near) {
-        indirect = trapped_lookup(4, (p.x + h.x) / (2.0 * h.x), height);
-    } else {
-        indirect = trapped_lookup(0, (p.x + h.x) / (2.0 * h.x), (p.z + h.y) / (2.0 * h.y));
+        block = 4;
+        at = vec2((p.x + h.x) / (2.0 * h.x), height);
     }
+    vec3 indirect = trapped_lookup(block, at.x, at.y);
     // the ambient term phong() already applied, as irradiance: pi * ambient * L_sky
     return indirect - PI * mat_phong[material].z * sky_radiance;
 }
