@@ -49,7 +49,7 @@ on the surface position (m).
 Example::
 
     >>> result = flicker_of_arrays(test_frames, reference_frames)   # (F, ...), (F, K, ...)
-    >>> result.score, result.floor, result.debiased
+    >>> result.seeds.score, result.floor.value, result.seeds.debiased
 """
 
 from __future__ import annotations
@@ -61,7 +61,7 @@ import numpy as np
 
 from experiments.measure.debiased import to_metric
 from experiments.measure.effects import Effect, as_rgb, effect_mask
-from experiments.measure.seed_scores import clipped
+from experiments.measure.seed_scores import NoiseFloor, SeedScore, clipped
 from experiments.measure.seed_statistics import (
     jackknife_interval,
     mean_interval,
@@ -76,25 +76,14 @@ NAN = math.nan
 
 @dataclass(frozen=True)
 class SequenceScore:
-    """A score of a whole frame sequence against K reference seeds, with its noise floor."""
-    per_seed: tuple[float, ...]  # against each reference seed, in order
-    score: float  # their mean
-    low: float  # 95% interval (NaN where undefined)
-    high: float
-    floor: float  # mean over the pairs of seeds
-    floor_low: float
-    floor_high: float
-    floor_exact: bool  # every pair of seeds agrees: an analytic reference term
-
-
-@dataclass(frozen=True)
-class TemporalScore(SequenceScore):
-    """The flicker score (per seed F_k) with its debiased value."""
-    debiased: float
-    debiased_low: float
-    debiased_high: float
-    elements: int  # (pixel, channel) elements pooled over the frame pairs
-    frame_pairs: int
+    """A score of a whole frame sequence against K reference seeds: the per-seed scores with
+    their mean, interval and (where the metric has one) debiased value, and the noise floor
+    over the pairs of seeds, as ``seed_scores`` gives them for a single frame. The flicker
+    score also counts what it pooled: (pixel, channel) elements and frame pairs."""
+    seeds: SeedScore
+    floor: NoiseFloor
+    elements: int = 0
+    frame_pairs: int = 0
 
 
 class TemporalSums:
@@ -125,7 +114,7 @@ class TemporalSums:
         self.count += d_a.size
         self.frame_pairs += 1
 
-    def result(self) -> TemporalScore:
+    def result(self) -> SequenceScore:
         return temporal_score(self.gram, self.pair_squares, self.count, self.frame_pairs)
 
 
@@ -135,12 +124,13 @@ def _pair_product_mean(gram: np.ndarray) -> float:
     return float((gram.sum() - np.trace(gram)) / (count * (count - 1)))
 
 
-def temporal_score(gram, pair_squares, count: int, frame_pairs: int = 0) -> TemporalScore:
+def temporal_score(gram, pair_squares, count: int, frame_pairs: int = 0) -> SequenceScore:
     """The score, floor and debiased score from the pooled sums (``TemporalSums``)."""
     seeds = len(gram)
+    pairs = len(seed_pairs(seeds))
     if count == 0:
-        return TemporalScore((NAN,) * seeds, NAN, NAN, NAN, NAN, NAN, NAN, False, NAN, NAN,
-                             NAN, 0, frame_pairs)
+        return SequenceScore(SeedScore((NAN,) * seeds, NAN, NAN, NAN),
+                             NoiseFloor(NAN, NAN, NAN, False, pairs), 0, frame_pairs)
     g = np.asarray(gram, np.float64) / count
     per_seed = tuple(math.sqrt(max(float(g[k, k]), 0.0)) for k in range(seeds))
     score, low, high = mean_interval(per_seed)
@@ -155,12 +145,14 @@ def temporal_score(gram, pair_squares, count: int, frame_pairs: int = 0) -> Temp
                          for k in range(seeds)]
         u_low, u_high = jackknife_interval(u, leave_one_out)
     d_low, d_high = (to_metric("rmse", u_low), to_metric("rmse", u_high))
-    return TemporalScore(per_seed, score, *clipped(FLICKER, low, high), floor,
-                         *clipped(FLICKER, floor_low, floor_high), exact, to_metric("rmse", u),
-                         d_low, d_high, count, frame_pairs)
+    return SequenceScore(
+        SeedScore(per_seed, score, *clipped(FLICKER, low, high), to_metric("rmse", u),
+                  d_low, d_high),
+        NoiseFloor(floor, *clipped(FLICKER, floor_low, floor_high), exact, pairs),
+        count, frame_pairs)
 
 
-def flicker_of_arrays(test_frames, reference_frames, masks=None) -> TemporalScore:
+def flicker_of_arrays(test_frames, reference_frames, masks=None) -> SequenceScore:
     """The temporal score of plain arrays: ``test_frames`` (F, ...), ``reference_frames``
     (F, K, ...) and optionally ``masks`` (F, ...) of bool, broadcast over the trailing axes;
     a pair uses the elements set in both of its frames."""
@@ -211,5 +203,5 @@ class EffectFlicker:
             self.sums.add(d_a, d_b)
         self.previous = (test, references)
 
-    def result(self) -> TemporalScore:
+    def result(self) -> SequenceScore:
         return self.sums.result()

@@ -33,7 +33,7 @@ when its interval lies below the floor's. No debiased value: JOD is no squared e
 Example::
 
     >>> result = jod_of_sequences(test, references, fps=12.0)   # (F, H, W, 3), (K, F, H, W, 3)
-    >>> result.score, result.floor
+    >>> result.seeds.score, result.floor.value
 """
 
 from __future__ import annotations
@@ -46,7 +46,7 @@ import warnings
 import numpy as np
 
 from experiments.measure.effects import EFFECTS, Effect, as_rgb, effect_mask
-from experiments.measure.seed_scores import clipped
+from experiments.measure.seed_scores import NoiseFloor, SeedScore, clipped
 from experiments.measure.seed_statistics import mean_interval, pair_mean_interval, seed_pairs
 from experiments.measure.temporal import SequenceScore
 from scene.images import tonemap
@@ -145,8 +145,9 @@ def jod_of_sequences(test_frames, reference_frames, fps: float) -> SequenceScore
     pairs = {(j, k): jod(references[k], references[j], fps) for j, k in seed_pairs(seeds)}
     floor, floor_low, floor_high = pair_mean_interval(pairs, seeds)
     exact = all(np.array_equal(references[j], references[k]) for j, k in seed_pairs(seeds))
-    return SequenceScore(per_seed, score, *clipped(JOD, low, high), floor,
-                      *clipped(JOD, floor_low, floor_high), exact)
+    return SequenceScore(SeedScore(per_seed, score, *clipped(JOD, low, high)),
+                         NoiseFloor(floor, *clipped(JOD, floor_low, floor_high), exact,
+                                    len(pairs)))
 
 
 def display_values(effect: Effect, buffers: dict, mask) -> np.ndarray:

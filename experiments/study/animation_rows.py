@@ -17,9 +17,6 @@ import math
 import numpy as np
 
 from experiments.measure.effects import EFFECTS, load_buffers
-from experiments.measure.flags import is_resolved
-from experiments.measure.metrics import METRICS
-from experiments.measure.seed_statistics import format_values
 from experiments.measure.temporal import FLICKER, EffectFlicker, SequenceScore
 from experiments.runs.cache import read_meta, render_dir
 from experiments.study import results
@@ -44,29 +41,19 @@ def evaluate_temporal(plan: Plan, evaluation: TemporalEvaluation, cache_dir) -> 
                                        stems),
                           [load_buffers(render_dir(cache_dir, plan.renders[key]), stems)
                            for key in frame.references])
-    score = flicker.result()
-    return [sequence_row(plan, evaluation, cache_dir, FLICKER, score,
-                         (score.debiased, score.debiased_low, score.debiased_high))]
+    return [sequence_row(plan, evaluation, cache_dir, FLICKER, flicker.result())]
 
 
 def sequence_row(plan: Plan, evaluation: TemporalEvaluation, cache_dir, metric: str,
-                 score: SequenceScore, debiased=(math.nan,) * 3) -> dict:
+                 score: SequenceScore) -> dict:
     """The result row of a score over a whole frame sequence (``flicker``, ``jod``): the
-    score with its interval and per-seed values, the floor, ``debiased`` (estimate, low,
-    high; NaN where the metric has none), the one rule's ``resolved``, the frames' timings."""
+    score's columns (``results.score_columns``; debiased NaN where the metric has none) and
+    the frames' timings."""
     return {
         "study": evaluation.study, "scene": evaluation.scene, "effect": evaluation.effect,
         "variant": evaluation.variant, "parameter": evaluation.parameter,
-        "value": evaluation.value, "time": math.nan, "metric": metric,
-        "score": score.score, "ci_low": score.low, "ci_high": score.high,
-        "seed_scores": format_values(score.per_seed), "seeds": len(score.per_seed),
-        "noise_floor": score.floor, "noise_floor_ci_low": score.floor_low,
-        "noise_floor_ci_high": score.floor_high, "noise_floor_exact": score.floor_exact,
-        "debiased_score": debiased[0], "debiased_ci_low": debiased[1],
-        "debiased_ci_high": debiased[2],
-        "resolved": bool(is_resolved(metric, score.score, score.low, score.high, score.floor,
-                                     score.floor_low, score.floor_high)),
-        "higher_is_better": METRICS[metric].higher_is_better,
+        "value": evaluation.value, "time": math.nan,
+        **results.score_columns(metric, score.seeds, score.floor),
         **frame_timings(plan, evaluation, cache_dir),
         "realtime_hash": "", "reference_hash": "", "noise_hash": "", "reference_hashes": "",
         "versions": results.package_versions(),

@@ -22,10 +22,7 @@ from __future__ import annotations
 import functools
 
 from experiments.measure.effects import EFFECTS, buffers_needed, load_buffers
-from experiments.measure.flags import is_resolved
-from experiments.measure.metrics import METRICS
 from experiments.measure.seed_scores import floors_over_seeds, scores_over_seeds
-from experiments.measure.seed_statistics import format_values
 from experiments.runs.cache import read_meta, render_dir
 from experiments.study import results
 from experiments.study.plan import Evaluation, Plan
@@ -67,16 +64,7 @@ def evaluate(plan: Plan, evaluation: Evaluation, cache_dir) -> list[dict]:
             "variant": evaluation.variant, "parameter": evaluation.parameter,
             "value": evaluation.value,
             "time": float("nan") if evaluation.time is None else evaluation.time,
-            "metric": metric, "score": score.score,
-            "ci_low": score.low, "ci_high": score.high,
-            "seed_scores": format_values(score.per_seed), "seeds": len(references),
-            "noise_floor": floor.value, "noise_floor_ci_low": floor.low,
-            "noise_floor_ci_high": floor.high, "noise_floor_exact": floor.exact,
-            "debiased_score": score.debiased, "debiased_ci_low": score.debiased_low,
-            "debiased_ci_high": score.debiased_high,
-            "resolved": bool(is_resolved(metric, score.score, score.low, score.high,
-                                         floor.value, floor.low, floor.high)),
-            "higher_is_better": METRICS[metric].higher_is_better,
+            **results.score_columns(metric, score, floor),
             "realtime_ms": realtime_ms(rt_meta, "warm_ms"),
             "realtime_cold_ms": realtime_ms(rt_meta, "cold_ms"),
             "reference_s": float(ref_meta.get("total_ms", float("nan"))) / 1000.0,

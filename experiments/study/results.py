@@ -37,7 +37,10 @@ from pathlib import Path
 
 import pandas as pd
 
-from experiments.measure.flags import worse_than_seed
+from experiments.measure.flags import is_resolved, worse_than_seed
+from experiments.measure.metrics import METRICS
+from experiments.measure.seed_scores import NoiseFloor, SeedScore
+from experiments.measure.seed_statistics import format_values
 from scene.errors import UserError
 from scene.files import atomic_write, read_json, write_json
 
@@ -65,6 +68,22 @@ def package_versions() -> str:
             versions[name] = None
     return json.dumps(versions, sort_keys=True)
 
+
+def score_columns(metric: str, score: SeedScore, floor: NoiseFloor) -> dict:
+    """The columns of a result row that a score over the reference seeds and its noise floor
+    fill: the mean, its interval and the per-seed values, the floor with its interval, the
+    debiased score, and the one rule's ``resolved``."""
+    return {
+        "metric": metric, "score": score.score, "ci_low": score.low, "ci_high": score.high,
+        "seed_scores": format_values(score.per_seed), "seeds": len(score.per_seed),
+        "noise_floor": floor.value, "noise_floor_ci_low": floor.low,
+        "noise_floor_ci_high": floor.high, "noise_floor_exact": floor.exact,
+        "debiased_score": score.debiased, "debiased_ci_low": score.debiased_low,
+        "debiased_ci_high": score.debiased_high,
+        "resolved": bool(is_resolved(metric, score.score, score.low, score.high, floor.value,
+                                     floor.low, floor.high)),
+        "higher_is_better": METRICS[metric].higher_is_better,
+    }
 
 def rows_dir(out_dir) -> Path:
     return Path(out_dir) / "rows"

@@ -31,8 +31,9 @@ def _noisy(truth: np.ndarray, sigma: float, seed: int = 0) -> np.ndarray:
 
 
 def _resolved(result) -> bool:
-    return bool(is_resolved(FLICKER, result.score, result.low, result.high, result.floor,
-                            result.floor_low, result.floor_high))
+    seeds, floor = result.seeds, result.floor
+    return bool(is_resolved(FLICKER, seeds.score, seeds.low, seeds.high, floor.value, floor.low,
+                            floor.high))
 
 
 def test_a_known_flicker_is_recovered_within_its_interval():
@@ -41,8 +42,8 @@ def test_a_known_flicker_is_recovered_within_its_interval():
     test = truth * (1.0 + amplitude * (-1.0) ** np.arange(FRAMES))[:, None]
     result = flicker_of_arrays(test, _noisy(truth, 0.01))
     true_error = math.sqrt(np.mean((np.diff(test, axis=0) - np.diff(truth, axis=0)) ** 2))
-    assert result.debiased_low <= true_error <= result.debiased_high
-    assert result.debiased == pytest.approx(true_error, rel=0.02)
+    assert result.seeds.debiased_low <= true_error <= result.seeds.debiased_high
+    assert result.seeds.debiased == pytest.approx(true_error, rel=0.02)
     assert _resolved(result)  # 0.027 against a floor of 0.02
     assert result.frame_pairs == FRAMES - 1 and result.elements == (FRAMES - 1) * PIXELS
 
@@ -50,9 +51,10 @@ def test_a_known_flicker_is_recovered_within_its_interval():
 def test_a_static_scene_scores_zero_debiased_and_below_its_floor():
     truth = np.repeat(_moving(1), FRAMES, axis=0)
     result = flicker_of_arrays(truth, _noisy(truth, 0.01, seed=1))
-    assert result.debiased_low == 0.0 <= result.debiased <= result.debiased_high
-    assert result.score < result.floor
-    assert result.score == pytest.approx(result.floor / math.sqrt(2.0), rel=0.02)  # v vs 2 v
+    assert result.seeds.debiased_low == 0.0 <= result.seeds.debiased <= result.seeds.debiased_high
+    assert result.seeds.score < result.floor.value
+    # v against 2 v
+    assert result.seeds.score == pytest.approx(result.floor.value / math.sqrt(2.0), rel=0.02)
     assert not _resolved(result)
 
 
@@ -60,8 +62,8 @@ def test_noise_only_in_the_reference_is_not_resolved():
     truth = _moving()  # a perfect real-time render of moving water, a very noisy reference
     result = flicker_of_arrays(truth, _noisy(truth, 0.2, seed=2))
     assert not _resolved(result)
-    assert result.debiased_low == 0.0
-    assert result.score > 0.25  # large, yet all of it the reference's noise
+    assert result.seeds.debiased_low == 0.0
+    assert result.seeds.score > 0.25  # large, yet all of it the reference's noise
 
 
 def test_the_expected_squared_scores_follow_the_closed_forms():
@@ -73,9 +75,9 @@ def test_the_expected_squared_scores_follow_the_closed_forms():
     raw, floors, debiased = [], [], []
     for seed in range(20):
         result = flicker_of_arrays(test, _noisy(truth, sigma, seed=seed))
-        raw.append(np.mean(np.square(result.per_seed)))
-        floors.append(result.floor ** 2)
-        debiased.append(result.debiased ** 2)
+        raw.append(np.mean(np.square(result.seeds.per_seed)))
+        floors.append(result.floor.value ** 2)
+        debiased.append(result.seeds.debiased ** 2)
     assert np.mean(raw) == pytest.approx(true_squared + 2.0 * sigma**2, rel=0.01)
     assert np.mean(floors) == pytest.approx(4.0 * sigma**2, rel=0.01)
     assert np.mean(debiased) == pytest.approx(true_squared, rel=0.02)
@@ -89,16 +91,17 @@ def test_correlated_noise_between_frames_leaves_the_debiased_score_unbiased():
     same_noise = 0.03 * rng.standard_normal((1, SEEDS, 20000))
     fresh = 0.005 * rng.standard_normal((6, SEEDS, 20000))
     result = flicker_of_arrays(test, truth[:, None, :] + same_noise + fresh)
-    assert result.debiased == pytest.approx(2.0 * offset, rel=0.03)
-    assert result.floor == pytest.approx(2.0 * 0.005, rel=0.03)  # only the fresh part
+    assert result.seeds.debiased == pytest.approx(2.0 * offset, rel=0.03)
+    assert result.floor.value == pytest.approx(2.0 * 0.005, rel=0.03)  # only the fresh part
 
 
 def test_an_analytic_reference_has_an_exact_floor():
     truth = _moving(4, 100)
     same = np.repeat(truth[:, None, :], 3, axis=1)
     result = flicker_of_arrays(truth + 0.01 * np.arange(4)[:, None], same)
-    assert result.floor == 0.0 and result.floor_exact
-    assert result.score == pytest.approx(0.01) and result.low == result.high == result.score
+    assert result.floor.value == 0.0 and result.floor.exact
+    seeds = result.seeds
+    assert seeds.score == pytest.approx(0.01) and seeds.low == seeds.high == seeds.score
     assert _resolved(result)
 
 
@@ -110,7 +113,7 @@ def test_masks_pool_only_the_elements_both_frames_cover():
     masks[:, :5] = True
     masks[1, 0] = False  # left out of both pairs that frame 1 belongs to
     result = flicker_of_arrays(test, np.repeat(truth[:, None, :], 2, axis=1), masks)
-    assert result.score == 0.0 and result.elements == 8
+    assert result.seeds.score == 0.0 and result.elements == 8
 
 
 def test_streamed_pairs_equal_one_pass_and_reject_mismatches():
@@ -122,8 +125,8 @@ def test_streamed_pairs_equal_one_pass_and_reject_mismatches():
     for i in range(4):
         sums.add(test[i + 1] - test[i], references[i + 1] - references[i])
     streamed = sums.result()
-    assert streamed.per_seed == pytest.approx(whole.per_seed)
-    assert streamed.debiased == pytest.approx(whole.debiased)
+    assert streamed.seeds.per_seed == pytest.approx(whole.seeds.per_seed)
+    assert streamed.seeds.debiased == pytest.approx(whole.seeds.debiased)
     with pytest.raises(ValueError, match="two reference seeds"):
         TemporalSums(1)
     with pytest.raises(ValueError, match="elements"):
@@ -145,10 +148,10 @@ def test_an_effect_is_fed_frame_by_frame_under_its_mask():
     for i in range(4):  # the real-time term alternates by 0.1, the reference stays still
         flicker.add_frame(buffers(0.2 + 0.05 * (-1) ** i), [buffers(0.2), buffers(0.2)])
     result = flicker.result()
-    assert result.score == pytest.approx(0.1) and result.floor_exact
+    assert result.seeds.score == pytest.approx(0.1) and result.floor.exact
     assert result.elements == 3 * 40
     image = EffectFlicker(EFFECTS["composite"], 2)  # images: tone-mapped, no mask
     for value in (0.1, 0.1, 0.1):
         frame = {"final": np.full(shape + (3,), value, np.float32)}
         image.add_frame(frame, [frame, frame])
-    assert image.result().score == 0.0 and image.result().elements == 2 * 80 * 3
+    assert image.result().seeds.score == 0.0 and image.result().elements == 2 * 80 * 3

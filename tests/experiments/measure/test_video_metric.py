@@ -59,25 +59,27 @@ def test_the_floor_is_the_jod_between_reference_seeds():
     flickering = clean.copy()
     flickering[1::2] = np.clip(flickering[1::2] + FLICKER, 0, 1)
     score = jod_of_sequences(flickering, references, FPS)
-    assert len(score.per_seed) == 3 and score.low <= score.score <= score.high <= IDENTICAL
-    assert score.floor_low <= score.floor <= score.floor_high
-    assert 8.0 < score.floor < IDENTICAL and not score.floor_exact  # the seeds' own noise
-    assert score.high < score.floor_low  # the flicker lies beyond the noise
-    assert flags.is_resolved(JOD, score.score, score.low, score.high, score.floor,
-                             score.floor_low, score.floor_high)
+    seeds, floor = score.seeds, score.floor
+    assert len(seeds.per_seed) == 3 and seeds.low <= seeds.score <= seeds.high <= IDENTICAL
+    assert score.floor.low <= score.floor.value <= score.floor.high
+    assert 8.0 < score.floor.value < IDENTICAL and not score.floor.exact  # the seeds' own noise
+    assert score.seeds.high < score.floor.low  # the flicker lies beyond the noise
+    assert flags.is_resolved(JOD, seeds.score, seeds.low, seeds.high, floor.value, floor.low,
+                             floor.high)
     # the noise-free sequence itself is within the noise: not resolved
     perfect = jod_of_sequences(clean, references, FPS)
-    assert perfect.score > score.score
-    assert not flags.is_resolved(JOD, perfect.score, perfect.low, perfect.high, perfect.floor,
-                                 perfect.floor_low, perfect.floor_high)
+    assert perfect.seeds.score > score.seeds.score
+    assert not flags.is_resolved(JOD, perfect.seeds.score, perfect.seeds.low,
+                                 perfect.seeds.high, perfect.floor.value, perfect.floor.low,
+                                 perfect.floor.high)
 
 
 @needs_cvvdp
 def test_an_analytic_reference_has_an_exact_floor_of_ten():
     clean = _moving()
     score = jod_of_sequences(clean, np.stack([clean, clean]), FPS)
-    assert score.per_seed == (IDENTICAL, IDENTICAL) and score.floor == IDENTICAL
-    assert score.floor_exact
+    assert score.seeds.per_seed == (IDENTICAL, IDENTICAL) and score.floor.value == IDENTICAL
+    assert score.floor.exact
 
 
 def test_jod_is_registered_higher_is_better_with_an_error_scale():
