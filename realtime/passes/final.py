@@ -38,6 +38,7 @@ class FinalPass(Pass):
         self.fbo = frame.keep(ctx.framebuffer(
             color_attachments=[frame.textures[name] for name in OUTPUTS],
             depth_attachment=self.water_mask))
+        self.fbo.depth_mask = False  # the shading draws only test the mask
         self.draws = {}
         for step, fragment in (("mask", "water_cull.frag.glsl"),
                                ("solids", "final_solids.frag.glsl"),
@@ -54,8 +55,6 @@ class FinalPass(Pass):
         # 1: the water pixels at depth 0, the others at 1 (every pixel written)
         self.mask_fbo.use()
         ctx.depth_func = "1"
-        self.mask_fbo.depth_mask = True
-        self.fbo.depth_mask = False
         program, vao = self.draws["mask"]
         bind(program, frame, {"water_position": "water_position"})
         vao.render(moderngl.TRIANGLES, vertices=3)
