@@ -7,6 +7,10 @@ program (later includes of the same file are dropped):
 - ``#include <variant:fresnel>``: the selected variant of an effect,
   ``realtime/shaders/variants/fresnel/<name>.glsl``.
 
+A program can also be built for constants that one scene fixes (``constants``, for example
+``{"WAVE_COUNT": 3}``): each becomes a ``#define`` after the ``#version`` line, and a shader
+tests it with ``#ifdef`` (lib/waves.glsl says why it wants one).
+
 Example::
 
     source = preprocess("final_water.frag.glsl", {"fresnel": "schlick"})
@@ -24,9 +28,22 @@ _DIRECTIVE = re.compile(r'^[ \t]*#include[ \t]+(?:"([^"]+)"|<variant:(\w+)>)[ \t
 _programs: dict = {}
 
 
-def preprocess(name: str, variants: dict[str, str]) -> str:
-    """The source of the shader file ``name`` with every include expanded."""
-    return expand_source((SHADER_DIR / name).read_text(), variants)
+def preprocess(name: str, variants: dict[str, str], constants: dict | None = None) -> str:
+    """The source of the shader file ``name`` with every include expanded, and a ``#define``
+    for each of ``constants`` after its ``#version`` line."""
+    return with_constants(expand_source((SHADER_DIR / name).read_text(), variants),
+                          constants or {})
+
+
+def with_constants(text: str, constants: dict) -> str:
+    """``text`` with ``#define NAME value`` for each constant after its ``#version`` line."""
+    if not constants:
+        return text
+    version, _, rest = text.partition("\n")
+    if not version.startswith("#version"):
+        raise ValueError("a shader built with constants must open with its #version line")
+    defines = "".join(f"#define {name} {value}\n" for name, value in sorted(constants.items()))
+    return f"{version}\n{defines}{rest}"
 
 
 def expand_source(text: str, variants: dict[str, str]) -> str:
@@ -47,12 +64,16 @@ def expand_source(text: str, variants: dict[str, str]) -> str:
     return _DIRECTIVE.sub(replace, text)
 
 
-def get_program(ctx, stages: dict[str, str], variants: dict[str, str], varyings=()):
-    """A compiled program (cached per context, stage files, variants and varyings)."""
+def get_program(ctx, stages: dict[str, str], variants: dict[str, str], varyings=(),
+                constants: dict | None = None):
+    """A compiled program (cached per context, stage files, variants, varyings and
+    constants)."""
+    constants = constants or {}
     key = (id(ctx), tuple(sorted(stages.items())), tuple(sorted(variants.items())),
-           tuple(varyings))
+           tuple(varyings), tuple(sorted(constants.items())))
     if key not in _programs:
-        sources = {stage: preprocess(name, variants) for stage, name in stages.items()}
+        sources = {stage: preprocess(name, variants, constants)
+                   for stage, name in stages.items()}
         if varyings:
             sources["varyings"] = list(varyings)
         _programs[key] = ctx.program(**sources)

@@ -30,6 +30,7 @@ import time
 import numpy as np
 
 from realtime.context import is_software
+from realtime.errors import RenderError
 from realtime.gpu_scene import GpuScene, wave_uniforms
 from realtime.passes import (
     CausticMapPass,
@@ -69,6 +70,11 @@ def frame_matrices(scene, size, solid_positions: np.ndarray) -> dict:
     }
 
 
+def program_constants(scene) -> dict:
+    """What the scene fixes in every program: the number of waves (lib/waves.glsl)."""
+    return {"WAVE_COUNT": len(scene.water.waves)}
+
+
 def check_order(passes) -> None:
     """Every pass reads only what an earlier pass wrote (a wiring mistake is a bug)."""
     written: set[str] = set()
@@ -103,7 +109,8 @@ class Pipeline:
         vertices = np.frombuffer(self.gpu.solid_vbo.read(), np.float32).reshape(-1, 9)
         self.solid_positions = vertices[:, :3].astype(np.float64)  # the camera's depth range
         self.frame = Frame(ctx, self.gpu, variants, tuple(size),
-                           frame_matrices(scene, size, self.solid_positions))
+                           frame_matrices(scene, size, self.solid_positions),
+                           constants=program_constants(scene))
         self.passes = [cls() for cls in PASSES if cls.used(variants)]
         check_order(self.passes)
         for p in self.passes:
@@ -134,8 +141,11 @@ class Pipeline:
 
     def update_view(self, scene) -> None:
         """Take ``scene``'s camera and ``water.time`` for the next ``render`` (its meshes,
-        materials and knobs must be those the pipeline was built with): the wave uniforms and
-        the camera matrices are recomputed, nothing is rebuilt."""
+        materials, knobs and number of waves must be those the pipeline was built with): the
+        wave uniforms and the camera matrices are recomputed, nothing is rebuilt."""
+        if program_constants(scene) != self.frame.constants:
+            raise RenderError(f"the pipeline was built for {self.frame.constants['WAVE_COUNT']} "
+                              f"waves, the scene has {len(scene.water.waves)}: build a new one")
         self.gpu.scene = scene
         self.gpu.uniforms.update(wave_uniforms(scene.water))
         self.frame.matrices.update(frame_matrices(scene, self.frame.size, self.solid_positions))

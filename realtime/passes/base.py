@@ -24,9 +24,11 @@ class Frame:
     matrices: dict  # camera_view_proj, eye, eye_forward, near, far, sun/caustic matrices
     textures: dict = field(default_factory=dict)
     owned: list = field(default_factory=list)  # GL objects to release with the pipeline
+    # what the scene fixes for every program of the pipeline (realtime.glsl: ``#define``s)
+    constants: dict = field(default_factory=dict)
 
     def program(self, stages: dict[str, str]):
-        return get_program(self.ctx, stages, self.variants)
+        return get_program(self.ctx, stages, self.variants, constants=self.constants)
 
     def keep(self, gl_object):
         """Remember a framebuffer, renderbuffer or vertex array for ``release``."""

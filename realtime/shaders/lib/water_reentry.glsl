@@ -41,7 +41,7 @@ struct WaterReentry {
 // steepest slope they can have, sum A_i k_i kappa_i m_i(t).
 vec2 wave_bounds() {
     vec2 bounds = vec2(0.0);
-    for (int i = 0; i < wave_count; ++i) {
+    for (int i = 0; i < WAVE_COUNT; ++i) {
         float a = abs(wave_a[i].y) * wave_modulation(i);
         bounds += vec2(a, a * wave_b[i].x * wave_a[i].z);
     }
@@ -50,7 +50,7 @@ vec2 wave_bounds() {
 
 float shortest_wavelength() {
     float shortest = 1e30;
-    for (int i = 0; i < wave_count; ++i) {
+    for (int i = 0; i < WAVE_COUNT; ++i) {
         if (wave_a[i].y != 0.0) shortest = min(shortest, 6.2831853 / wave_a[i].z);
     }
     return shortest;
@@ -67,28 +67,27 @@ WaterReentry water_reentry(vec3 p, vec3 r) {
     float spacing = REENTRY_STRIDE * shortest_wavelength();
     int steps = clamp(int(ceil(s_end / spacing)), 1, REENTRY_STEPS);
     float stride = s_end / float(steps);
+    // One loop for the march and the bisection of its bracket, so that a ray that clears
+    // every sample ends after the march (a bisection of its own loop would run for it too).
     float s_front = 0.0;
     float s_behind = -1.0;
-    for (int i = 1; i <= steps; ++i) {
-        float s = stride * float(i);
-        vec3 x = p + s * r;
-        if (s * r.y - (wave_height(x.xz) - h0) < 0.0) {
-            s_behind = s;
-            break;
-        }
-        s_front = s;
-    }
-    if (s_behind < 0.0) {
-        // Over the water at every sample: a climbing ray clears every crest; a descending one
-        // is at the troughs' bound at s_end, so it meets the water there at the latest.
-        if (r.y >= 0.0 || s_end >= REENTRY_RANGE_M) return result;
-        s_behind = s_end;
-    }
-    for (int j = 0; j < REENTRY_REFINE; ++j) {
-        float s = 0.5 * (s_front + s_behind);
+    int sample_index = 1;
+    int halvings = 0;
+    for (int i = 0; i < REENTRY_STEPS + REENTRY_REFINE; ++i) {
+        bool marching = s_behind < 0.0;
+        if (marching ? sample_index > steps : halvings == REENTRY_REFINE) break;
+        float s = marching ? stride * float(sample_index) : 0.5 * (s_front + s_behind);
         vec3 x = p + s * r;
         if (s * r.y - (wave_height(x.xz) - h0) < 0.0) s_behind = s;
         else s_front = s;
+        if (marching) sample_index += 1;
+        else halvings += 1;
+    }
+    if (s_behind < 0.0) {
+        // Over the water at every sample: a climbing ray clears every crest; a descending one
+        // is at the troughs' bound at s_end (the last sample), so it meets the water there.
+        if (r.y >= 0.0 || s_end >= REENTRY_RANGE_M) return result;
+        s_behind = s_end;
     }
     result.hit = true;
     result.s = 0.5 * (s_front + s_behind);

@@ -10,6 +10,16 @@ uniform vec4 wave_c[MAX_WAVES];
 uniform float water_time;
 uniform float water_level;
 
+// The loops over the waves run to WAVE_COUNT. A pipeline builds its programs for its scene's
+// number of waves (realtime/pipeline.py defines it): a loop of a constant count unrolls, and
+// each wave's uniforms are then read at a constant index, the same for every pixel. Where the
+// count is only known at run time (the uniform, for a program built without it) a software
+// rasteriser reads the arrays pixel by pixel at every index, which costs more than the
+// wave's own arithmetic.
+#ifndef WAVE_COUNT
+#define WAVE_COUNT wave_count
+#endif
+
 // s(p) and grad(s) for wave i.
 void wave_phase(int i, vec2 p, out float s, out vec2 grad_s) {
     if (wave_a[i].x < 0.5) {
@@ -29,7 +39,7 @@ float wave_modulation(int i) {
 // Sum of W_i at horizontal position p = (x, z), relative to the water level (m).
 float wave_height(vec2 p) {
     float total = 0.0;
-    for (int i = 0; i < wave_count; ++i) {
+    for (int i = 0; i < WAVE_COUNT; ++i) {
         float s; vec2 gs;
         wave_phase(i, p, s, gs);
         float theta = wave_a[i].z * s - wave_a[i].w * water_time;
@@ -42,7 +52,7 @@ float wave_height(vec2 p) {
 // Analytic (dW/dx, dW/dz) of the summed waves.
 vec2 wave_gradient(vec2 p) {
     vec2 g = vec2(0.0);
-    for (int i = 0; i < wave_count; ++i) {
+    for (int i = 0; i < WAVE_COUNT; ++i) {
         float s; vec2 gs;
         wave_phase(i, p, s, gs);
         float theta = wave_a[i].z * s - wave_a[i].w * water_time;
