@@ -30,10 +30,11 @@ PRESETS: dict[str, dict[str, str]] = {
     "best": {
         # normal_map (a flat quad): worse position and normal errors; the displaced grid stays
         "geometry": SEED,
-        # raymarch helps the pond but is worse on the pool; raymarch_fallback is better on
-        # three scenes and worse on none, but its re-entry test takes best's frame from about
-        # twice the seed's to nearly four times: the planar texture stays
-        "reflection": SEED,
+        # the planar texture, and the water where the mirror ray meets it again: better on
+        # the ocean and the pond, worse on none. raymarch helps the pond but is worse on the
+        # pool; raymarch_fallback (planar_reentry with the screen-space march) is better
+        # still on the pool, but its march takes best's frame past twice the seed's
+        "reflection": "planar_reentry",
         "refraction": "raymarch",
         "fresnel": "exact",
         # along the refracted ray, not the straight view ray (beer_lambert)

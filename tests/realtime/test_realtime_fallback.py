@@ -1,5 +1,6 @@
 """Reflection and refraction `raymarch_fallback`: the screen-space march per pixel, and where
-it must fail, the fallback.
+it must fail, the fallback; reflection `planar_reentry`: the planar texture, and the water where
+the mirror ray meets it again.
 
 Constructed cases whose answer is known in closed form:
 - reflection: a pool whose walls rise 2.5 m, seen from low with the camera tilted up, so that
@@ -9,6 +10,9 @@ Constructed cases whose answer is known in closed form:
   screen, well inside it and on the wall's face, the march is kept;
 - reflection: a mirror ray that points below the horizon (the pond's ripples) meets the water
   again and carries the water's radiance, darker than the sky;
+- reflection `planar_reentry`: on still water, and wherever the mirror ray climbs more steeply
+  than the waves' steepest slope (sum A_i k_i kappa_i m_i), it is the planar lookup; where it
+  points below the horizon, the water met again, as `raymarch_fallback` has it;
 - refraction: through calm water the exact Snell ray of the water next to the near rim meets
   the floor under the deck, which the camera cannot see: the lookup is the solid straight
   behind the pixel (on calm water the seed's lookup), never the deck or the rim; where the
@@ -51,6 +55,13 @@ def view_rays(scene, position):
     return view / np.linalg.norm(view, axis=-1, keepdims=True)
 
 
+def mirror_rays(scene, buffers):
+    """Per pixel, the surface point and the mirror ray of the view ray at its normal."""
+    p, n = buffers["position"].astype(np.float64), buffers["normal"].astype(np.float64)
+    view = view_rays(scene, p)
+    return p, view - 2.0 * np.sum(view * n, -1, keepdims=True) * n
+
+
 @pytest.mark.parametrize("name", ["flat", "ocean", "pond", "pool"])
 def test_fallbacks_are_finite_and_deterministic_on_every_shipped_scene(gl, name):
     from realtime.presets import resolve_preset
@@ -63,22 +74,25 @@ def test_fallbacks_are_finite_and_deterministic_on_every_shipped_scene(gl, name)
         assert first[buffer].tobytes() == second[buffer].tobytes(), buffer
 
 
-def test_the_reflection_does_not_change_the_refracted_absorption(gl):
+@pytest.mark.parametrize("reflection", ["raymarch_fallback", "planar_reentry"])
+def test_the_reflection_does_not_change_the_refracted_absorption(gl, reflection):
     # The water met again by a mirror ray is shaded with the absorption variant, which keeps
     # this pixel's own refracted ray: that must come back untouched.
     scene = load_scene("pond")
     chosen = {"refraction": "raymarch", "absorption": "beer_lambert_refracted"}
     alone = render(scene, 48, {**chosen, "reflection": "raymarch"})
-    both = render(scene, 48, {**chosen, "reflection": "raymarch_fallback"})
+    both = render(scene, 48, {**chosen, "reflection": reflection})
     np.testing.assert_array_equal(alone["absorption"], both["absorption"])
     np.testing.assert_array_equal(alone["refraction"], both["refraction"])
 
 
-def test_on_still_water_the_reflection_is_the_planar_one(gl):
+@pytest.mark.parametrize("reflection", ["raymarch_fallback", "planar_reentry"])
+def test_on_still_water_the_reflection_is_the_planar_one(gl, reflection):
     scene = with_overrides(load_scene("pool"), CALM)
-    seed, fallback = render(scene, SIZE, None), render(scene, SIZE, FALLBACK)
+    seed = render(scene, SIZE, None)
+    other = render(scene, SIZE, {**FALLBACK, "reflection": reflection})
     water = seed["water_mask"] > 0.5
-    assert np.abs(fallback["reflection"][water] - seed["reflection"][water]).max() < 1e-3
+    assert np.abs(other["reflection"][water] - seed["reflection"][water]).max() < 1e-3
 
 
 @pytest.fixture(scope="module")
@@ -91,9 +105,7 @@ def high_walls(gl):
     out = {v: render(scene, SIZE, {"reflection": v})
            for v in ("seed", "raymarch", "raymarch_fallback")}
     b = out["raymarch_fallback"]
-    p, n = b["position"].astype(np.float64), b["normal"].astype(np.float64)
-    view = view_rays(scene, p)
-    r = view - 2.0 * np.sum(view * n, -1, keepdims=True) * n
+    p, r = mirror_rays(scene, b)
     half = np.array(scene.pool.size) / 2.0
     with np.errstate(divide="ignore", invalid="ignore"):
         s = (-half[1] - p[..., 2]) / r[..., 2]
@@ -141,19 +153,56 @@ def test_a_mirror_ray_whose_hit_is_on_screen_keeps_the_march(high_walls):
     assert np.mean((apart(fallback, marched) < apart(fallback, planar))[differs]) > 0.9
 
 
-def test_a_mirror_ray_below_the_horizon_meets_the_water(gl):
+def steepest_slope(water) -> float:
+    """The most the summed waves can slope, sum A_i k_i kappa_i m_i(t) (scene/waves.py: the
+    gradient of 2 A (crest^k - 1/2) m is A k kappa crest^(k-1) cos(theta) m)."""
+    return sum(abs(w.amplitude) * w.peak_power * 2.0 * np.pi / w.wavelength
+               * (np.cos(w.phase_speed * water.time + w.phase_offset) + 3.0) / 4.0
+               for w in water.waves)
+
+
+@pytest.fixture(scope="module")
+def pond_reflections(gl):
+    """The pond with each reflection variant, and per pixel the mirror ray (the geometry is
+    the same whatever the reflection)."""
     scene = load_scene("pond")
-    out = {v: render(scene, SIZE, {"reflection": v}) for v in ("raymarch", "raymarch_fallback")}
-    b = out["raymarch_fallback"]
-    p, n = b["position"].astype(np.float64), b["normal"].astype(np.float64)
-    view = view_rays(scene, p)
-    r = view - 2.0 * np.sum(view * n, -1, keepdims=True) * n
-    down = (b["water_mask"] > 0.5) & (r[..., 1] < -0.02)
+    out = {v: render(scene, SIZE, {"reflection": v})
+           for v in ("seed", "raymarch", "planar_reentry", "raymarch_fallback")}
+    _, r = mirror_rays(scene, out["planar_reentry"])
+    return {"scene": scene, "out": out, "r": r, "water": out["seed"]["water_mask"] > 0.5}
+
+
+def test_a_mirror_ray_below_the_horizon_meets_the_water(pond_reflections):
+    out, r = pond_reflections["out"], pond_reflections["r"]
+    down = pond_reflections["water"] & (r[..., 1] < -0.02)
     assert down.sum() > 20
-    sky = np.asarray(scene.sky.radiance)
+    sky = np.asarray(pond_reflections["scene"].sky.radiance)
     assert np.all(apart(out["raymarch"]["reflection"], sky)[down] < 1e-5)
-    darker = b["reflection"].mean(-1) < 0.8 * sky.mean()
+    darker = out["raymarch_fallback"]["reflection"].mean(-1) < 0.8 * sky.mean()
     assert darker[down].mean() > 0.95
+
+
+def test_a_mirror_ray_steeper_than_every_wave_takes_the_planar_reflection(pond_reflections):
+    out, r = pond_reflections["out"], pond_reflections["r"]
+    slope = steepest_slope(pond_reflections["scene"].water)
+    assert slope > 0.0
+    steep = pond_reflections["water"] & (r[..., 1] > 1.01 * slope * np.linalg.norm(
+        r[..., [0, 2]], axis=-1))
+    assert steep.sum() > 1000
+    assert np.all(apart(out["planar_reentry"]["reflection"], out["seed"]["reflection"])[steep]
+                  < 1e-6)
+
+
+def test_a_mirror_ray_below_the_horizon_takes_the_water_met_again(pond_reflections):
+    out, r = pond_reflections["out"], pond_reflections["r"]
+    down = pond_reflections["water"] & (r[..., 1] < -0.02)
+    assert down.sum() > 20
+    reentry = out["planar_reentry"]["reflection"]
+    # the same water the fallback finds there (its march meets no nearer solid on the pond)
+    assert np.mean(apart(reentry, out["raymarch_fallback"]["reflection"])[down] < 1e-5) > 0.95
+    assert np.mean(apart(reentry, out["seed"]["reflection"])[down] > 0.02) > 0.9
+    sky = np.asarray(pond_reflections["scene"].sky.radiance)
+    assert np.mean(reentry.mean(-1)[down] < 0.8 * sky.mean()) > 0.95
 
 
 @pytest.fixture(scope="module")
