@@ -81,21 +81,24 @@ def test_figures_of_the_smoke_study(smoke):
 
 
 def test_dask_local_cluster_gives_the_local_results(smoke, tmp_path):
-    """A dask LocalCluster renders the smoke study's reference (seed 0) and real-time view
-    afresh; the scores equal the ones of the local run (the seed-1 reference is copied over
-    from the smoke cache to keep the test short)."""
+    """A dask LocalCluster renders the smoke study's reference (its first seed) and real-time
+    view afresh; the scores equal the ones of the local run (the other seeds' references are
+    copied over from the smoke cache to keep the test short)."""
     smoke_study = load_study("smoke")
     data = {"name": "smoke", "scenes": ["pool"], "effects": ["fresnel", "caustics", "composite"],
-            "size": list(smoke_study.size), "quality": smoke_study.quality}
+            "size": list(smoke_study.size), "quality": smoke_study.quality,
+            "seeds": list(smoke_study.seeds)}
     study = study_from_dict(data, "dask.toml", known_variants=known_variants())
     plan = make_plan(study, known_variants())
     evaluation = plan.evaluations[0]
     cache = tmp_path / "cache"
-    noise = render_dir(smoke / "renders", plan.renders[evaluation.noise])
-    shutil.copytree(noise, cache / noise.name)
+    for key in evaluation.references[1:]:
+        copied = render_dir(smoke / "renders", plan.renders[key])
+        shutil.copytree(copied, cache / copied.name)
     summary = run_study(study, tmp_path / "dask", executor="dask", workers=1, cache_dir=cache,
                         show_progress=False)
-    assert summary.renders_done == 2 and summary.renders_cached == 1
+    assert summary.renders_done == 2
+    assert summary.renders_cached == len(evaluation.references) - 1
     local = read_results(smoke)
     columns = ["effect", "metric", "realtime_hash", "reference_hash", "noise_hash"]
     local = local[(local.parameter == "") & (local.variant == "seed")
