@@ -36,7 +36,10 @@ def preprocess(name: str, variants: dict[str, str], constants: dict | None = Non
 
 
 def with_constants(text: str, constants: dict) -> str:
-    """``text`` with ``#define NAME value`` for each constant after its ``#version`` line."""
+    """``text`` with ``#define NAME value`` after its ``#version`` line for each constant whose
+    name it holds (a program that reads none is the same program for every value)."""
+    constants = {name: value for name, value in constants.items()
+                 if re.search(rf"\b{name}\b", text)}
     if not constants:
         return text
     version, _, rest = text.partition("\n")
@@ -66,14 +69,12 @@ def expand_source(text: str, variants: dict[str, str]) -> str:
 
 def get_program(ctx, stages: dict[str, str], variants: dict[str, str], varyings=(),
                 constants: dict | None = None):
-    """A compiled program (cached per context, stage files, variants, varyings and
-    constants)."""
-    constants = constants or {}
-    key = (id(ctx), tuple(sorted(stages.items())), tuple(sorted(variants.items())),
-           tuple(varyings), tuple(sorted(constants.items())))
+    """A compiled program (cached per context, its stages' expanded sources and varyings: the
+    same source is compiled once, whatever the variants or constants that made it)."""
+    sources = {stage: preprocess(name, variants, constants or {})
+               for stage, name in stages.items()}
+    key = (id(ctx), tuple(sorted(sources.items())), tuple(varyings))
     if key not in _programs:
-        sources = {stage: preprocess(name, variants, constants)
-                   for stage, name in stages.items()}
         if varyings:
             sources["varyings"] = list(varyings)
         _programs[key] = ctx.program(**sources)

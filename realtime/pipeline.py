@@ -143,9 +143,10 @@ class Pipeline:
         """Take ``scene``'s camera and ``water.time`` for the next ``render`` (its meshes,
         materials, knobs and number of waves must be those the pipeline was built with): the
         wave uniforms and the camera matrices are recomputed, nothing is rebuilt."""
-        if program_constants(scene) != self.frame.constants:
-            raise RenderError(f"the pipeline was built for {self.frame.constants['WAVE_COUNT']} "
-                              f"waves, the scene has {len(scene.water.waves)}: build a new one")
+        built_for = self.frame.constants["WAVE_COUNT"]
+        if len(scene.water.waves) != built_for:
+            raise RenderError(f"the pipeline was built for {built_for} waves, the scene has "
+                              f"{len(scene.water.waves)}: build a new one")
         self.gpu.scene = scene
         self.gpu.uniforms.update(wave_uniforms(scene.water))
         self.frame.matrices.update(frame_matrices(scene, self.frame.size, self.solid_positions))

@@ -33,7 +33,8 @@ PRESETS: dict[str, dict[str, str]] = {
         # the planar texture, and the water where the mirror ray meets it again: better on
         # the ocean and the pond, worse on none. raymarch helps the pond but is worse on the
         # pool; raymarch_fallback (planar_reentry with the screen-space march) is better
-        # still on the pool, but its march takes best's frame past twice the seed's
+        # still on the pool, but its march costs more frame time than best has (README,
+        # "Presets")
         "reflection": "planar_reentry",
         "refraction": "raymarch",
         "fresnel": "exact",

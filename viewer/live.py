@@ -172,8 +172,8 @@ class LiveView:
         if self._wire is None or self._wire[3] is not self.pipeline:
             self._release_wire()
             stages = water_stages(frame, "water_position.frag.glsl")
-            sources = {stage: preprocess(name, frame.variants) for stage, name in stages.items()
-                       if stage != "fragment_shader"}
+            sources = {stage: preprocess(name, frame.variants, frame.constants)
+                       for stage, name in stages.items() if stage != "fragment_shader"}
             program = self.ctx.program(**sources, fragment_shader=WIRE_FRAGMENT)
             colour = self.ctx.texture(self.size, 4, dtype="f4")
             fbo = self.ctx.framebuffer(color_attachments=[colour],

@@ -1,7 +1,8 @@
 """Evaluate GLSL functions on the GPU at many inputs: a vertex shader run by transform feedback.
 
 ``transform(ctx, source, variants, uniforms, inputs, layout, attributes, varyings, floats)``
-compiles ``source`` (with the project's ``#include`` expansion and the chosen variants), feeds
+compiles ``source`` (with the project's ``#include`` expansion, the chosen variants and, where
+given, the ``constants`` a pipeline builds its programs for: ``realtime.glsl``), feeds
 one vertex per row of ``inputs`` (float32 attributes described by ``layout``), and returns the
 captured varyings, ``floats`` per vertex, as an (n, floats) float64 array.
 """
@@ -13,13 +14,15 @@ import numpy as np
 
 def transform(ctx, source: str, variants: dict, uniforms: dict, inputs: np.ndarray,
               layout: str, attributes: tuple[str, ...], varyings: tuple[str, ...],
-              floats: int, skip_errors: bool = False) -> np.ndarray:
+              floats: int, skip_errors: bool = False,
+              constants: dict | None = None) -> np.ndarray:
     import moderngl
 
-    from realtime.glsl import expand_source
+    from realtime.glsl import expand_source, with_constants
     from realtime.gpu_scene import set_uniforms
 
-    program = ctx.program(vertex_shader=expand_source(source, variants),
+    program = ctx.program(vertex_shader=with_constants(expand_source(source, variants),
+                                                       constants or {}),
                           varyings=list(varyings))
     set_uniforms(program, uniforms)
     vbo = ctx.buffer(inputs.astype(np.float32).tobytes())

@@ -11,29 +11,42 @@ from scene import load_scene
 
 
 def test_constants_become_defines_after_the_version_line():
-    text = "#version 450 core\nvoid main() {}\n"
+    text = "#version 450 core\nvoid main() { int n = WAVE_COUNT + A; }\n"
     out = with_constants(text, {"WAVE_COUNT": 3, "A": 1})
     assert out.splitlines() == ["#version 450 core", "#define A 1", "#define WAVE_COUNT 3",
-                                "void main() {}"]
+                                "void main() { int n = WAVE_COUNT + A; }"]
     assert with_constants(text, {}) == text
+
+
+def test_a_constant_the_source_does_not_use_is_left_out():
+    text = "#version 450 core\nuniform int wave_count_seen;\nvoid main() {}\n"
+    assert with_constants(text, {"WAVE_COUNT": 3}) == text
 
 
 def test_a_shader_without_its_version_line_first_is_refused():
     with pytest.raises(ValueError, match="#version"):
-        with_constants("void main() {}\n", {"WAVE_COUNT": 3})
-
-
-def test_the_wave_loops_run_to_the_defined_count():
-    source = preprocess("final_water.frag.glsl", {e: "seed" for e in (
-        "reflection", "refraction", "fresnel", "absorption", "composite")}, {"WAVE_COUNT": 2})
-    assert "#define WAVE_COUNT 2" in source.splitlines()[1]
-    assert "i < wave_count" not in source
+        with_constants("void main() { int n = WAVE_COUNT; }\n", {"WAVE_COUNT": 3})
 
 
 @pytest.mark.gl
-@pytest.mark.parametrize("name", ["ocean", "pool"])
+def test_a_program_built_for_the_wave_count_no_longer_reads_the_uniform(gl):
+    from realtime.glsl import get_program
+
+    stages = {"vertex_shader": "fullscreen.vert.glsl", "fragment_shader": "photon_trace.frag.glsl"}
+    variants = {"geometry": "seed"}
+    assert "wave_count" in get_program(gl, stages, variants)
+    assert "wave_count" not in get_program(gl, stages, variants, constants={"WAVE_COUNT": 2})
+    source = preprocess("photon_trace.frag.glsl", variants, {"WAVE_COUNT": 2})
+    assert source.splitlines()[1] == "#define WAVE_COUNT 2"
+
+
+@pytest.mark.gl
+@pytest.mark.parametrize("name", ["flat", "ocean", "pond", "pool"])
 def test_programs_built_for_the_wave_count_render_the_same_images(gl, name, monkeypatch):
+    # The same arithmetic in the same order: on a software rasteriser the same bits; a
+    # hardware compiler may schedule an unrolled loop's arithmetic otherwise.
     import realtime.pipeline
+    from realtime.context import is_software
     from realtime.presets import resolve_preset
     from realtime.render import render_buffers
 
@@ -48,8 +61,10 @@ def test_programs_built_for_the_wave_count_render_the_same_images(gl, name, monk
     built_for_scene = render()
     monkeypatch.setattr(realtime.pipeline, "program_constants", lambda scene: {})
     from_uniform = render()
+    tolerance = 0.0 if is_software(gl) else 1e-5
     for buffer, values in built_for_scene.items():
-        np.testing.assert_array_equal(values, from_uniform[buffer], err_msg=buffer)
+        np.testing.assert_allclose(values, from_uniform[buffer], rtol=0.0, atol=tolerance,
+                                   err_msg=buffer)
 
 
 @pytest.mark.gl

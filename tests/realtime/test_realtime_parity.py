@@ -30,10 +30,12 @@ void main() {
 """
 
 
-def probe(ctx, scene_like_uniforms: dict, xz: np.ndarray, material: int = 0):
+def probe(ctx, scene_like_uniforms: dict, xz: np.ndarray, material: int = 0,
+          constants: dict | None = None):
     """Heights, normals and pattern masks evaluated by the GLSL library at points ``xz``."""
     data = transform(ctx, PROBE, {}, {**scene_like_uniforms, "material": material}, xz, "2f",
-                     ("in_xz",), ("out_height", "out_normal", "out_pattern"), floats=5)
+                     ("in_xz",), ("out_height", "out_normal", "out_pattern"), floats=5,
+                     constants=constants)
     return data[:, 0], data[:, 1:4], data[:, 4]
 
 
@@ -54,7 +56,9 @@ def random_waters(rng, count):
                     waves=tuple(waves))
 
 
-def test_glsl_waves_equal_numpy(gl):
+@pytest.mark.parametrize("count_from", ["uniform", "constant"])
+def test_glsl_waves_equal_numpy(gl, count_from):
+    # a pipeline's programs take the number of waves as a constant (realtime.pipeline)
     from realtime.gpu_scene import wave_uniforms
 
     rng = np.random.default_rng(7)
@@ -64,7 +68,8 @@ def test_glsl_waves_equal_numpy(gl):
     for water in waters:
         xz = rng.uniform(-5.0, 5.0, (2000, 2))
         xz[0] = water.waves[0].center if water.waves else (0.0, 0.0)  # a circular centre
-        heights, normals, _ = probe(gl, wave_uniforms(water), xz)
+        constants = {"WAVE_COUNT": len(water.waves)} if count_from == "constant" else None
+        heights, normals, _ = probe(gl, wave_uniforms(water), xz, constants=constants)
         want_h = surface_height(water, xz[:, 0], xz[:, 1])
         want_n = surface_normal(water, xz[:, 0], xz[:, 1])
         cos = np.clip(np.sum(normals * want_n, -1) / np.linalg.norm(normals, axis=-1), -1, 1)

@@ -12,6 +12,12 @@
 #include "lib/final_inputs.glsl"
 #include "lib/refracted_ray.glsl"
 #include "lib/screen_fallback.glsl"
+#include "lib/water_reentry.glsl"
+
+// Whether the mirror ray meets water: the waves are water only inside the pool's opening.
+bool meets_water_in_pool(WaterReentry water) {
+    return water.hit && all(lessThanEqual(abs(water.q.xz), pool_half));
+}
 
 // The absorption variant's model of the light from below (defined further down the pass).
 vec3 water_transmittance(vec2 raw_depth, float depth_difference_m, float path_length_m,

@@ -67,8 +67,10 @@ WaterReentry water_reentry(vec3 p, vec3 r) {
     float spacing = REENTRY_STRIDE * shortest_wavelength();
     int steps = clamp(int(ceil(s_end / spacing)), 1, REENTRY_STEPS);
     float stride = s_end / float(steps);
-    // One loop for the march and the bisection of its bracket, so that a ray that clears
-    // every sample ends after the march (a bisection of its own loop would run for it too).
+    // One loop for the march and the bisection of its bracket. A software rasteriser runs
+    // neighbouring pixels in lockstep, every branch for all of them, and a loop until the
+    // last of them leaves it: a bisection loop of its own would run for the pixels whose rays
+    // cleared every sample too, as soon as one of their neighbours met the water.
     float s_front = 0.0;
     float s_behind = -1.0;
     int sample_index = 1;

@@ -25,10 +25,7 @@ uniform float reflection_strength;
 
 vec3 reflected_radiance(vec2 screen_uv, vec2 gradient, vec3 p, vec3 n, vec3 view) {
     vec3 r = reflect(-view, n);
-    // The waves are water only inside the pool's opening.
     WaterReentry water = water_reentry(p, r);
-    if (water.hit && all(lessThanEqual(abs(water.q.xz), pool_half))) {
-        return water_met_again(water.q, r, screen_uv);
-    }
+    if (meets_water_in_pool(water)) return water_met_again(water.q, r, screen_uv);
     return texture(reflection_colour, screen_uv + reflection_strength * gradient).rgb;
 }

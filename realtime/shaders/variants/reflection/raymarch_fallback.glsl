@@ -69,9 +69,9 @@ vec3 reflected_radiance(vec2 screen_uv, vec2 gradient, vec3 p, vec3 n, vec3 view
     vec3 r = reflect(-view, n);
     vec3 planar = texture(reflection_colour, screen_uv + reflection_strength * gradient).rgb;
     float toward = (reflection_view_proj * vec4(r, 0.0)).w;  // eye depth gained per metre
-    // The water again: the waves are water only inside the pool's opening.
+    // The water again.
     WaterReentry water = water_reentry(p, r);
-    bool meets_water = water.hit && all(lessThanEqual(abs(water.q.xz), pool_half));
+    bool meets_water = meets_water_in_pool(water);
     float water_s = meets_water ? water.s : 1e30;
     // A solid: the march, and the wall's face where the ray crosses a wall's plane.
     ScreenHit march = screen_march(p, r, reflection_view_proj, reflection_depth);
