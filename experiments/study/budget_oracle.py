@@ -96,8 +96,7 @@ def twin_problem(variants: dict[str, str]) -> str | None:
 def twin_variants(variants: dict[str, str]) -> tuple[str, str]:
     """The composite and absorption variants the twin recomputes a render of ``variants``
     with, in ``oracle_composite``'s order."""
-    composite_variant, absorption_variant = (variants.get(e, "seed") for e in TWINNED)
-    return composite_variant, absorption_variant
+    return tuple(variants.get(effect, "seed") for effect in TWINNED)
 
 
 def _scores_over_seeds(images: list[np.ndarray], references: list[dict]

@@ -85,6 +85,7 @@ def score_columns(metric: str, score: SeedScore, floor: NoiseFloor) -> dict:
         "higher_is_better": METRICS[metric].higher_is_better,
     }
 
+
 def rows_dir(out_dir) -> Path:
     return Path(out_dir) / "rows"
 

@@ -195,7 +195,6 @@ def test_composed_references_score_as_their_own_seeds_where_the_terms_make_the_f
             expected - best if higher_is_better else best - expected, rel=1e-4, abs=1e-7)
 
 
-
 def test_a_best_variant_without_a_composite_twin_is_a_planning_error(monkeypatch):
     def no_twin(effect, name):
         raise NoTwinError(f"the {effect} variant {name!r} declares no numpy twin")
